@@ -1,0 +1,92 @@
+"""pedthrow: the Brach & Han (2001) planar throw model for frontal pedestrian collisions.
+
+Brach, R. M. and Han, I., "Throw Model for Frontal Pedestrian Collisions", SAE Technical
+Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+
+SI units throughout (m/s, m, kg, s), angles in degrees. Every function broadcasts numpy
+arrays and takes ``errors="raise" | "nan" | "report"`` for input outside the model's domain:
+a ``ValueError`` naming the parameter and its valid range, NaN for the bad elements, or a
+:class:`Report` ``(value, reason)`` with a reason per element.
+
+Modules, one per part of the paper:
+
+* :mod:`pedthrow.throw` -- flight and slide, Eqs 1-10
+* :mod:`pedthrow.xl_models` -- x_L between primary and secondary impact, Fig 3
+* :mod:`pedthrow.reconstruction` -- exact inverse and the reconstruction form, Eqs 14-18
+* :mod:`pedthrow.index` -- throw-distance index, Eqs 12-13, and Searle's bounds
+* :mod:`pedthrow.friction` -- Hill's drag and its impact correction, Eqs 19-21
+* :mod:`pedthrow.vehicle` -- vehicle motion and rest separation, Eq 11
+* :mod:`pedthrow.parameters` -- Table 1, the presets and Table 2
+* :mod:`pedthrow.units` -- strict unit conversions for the layers above
+"""
+
+from ._validation import Report
+from .friction import hill_drag, hill_fp, slide_distance
+from .index import (
+    INDEX_COEFFICIENTS,
+    feq,
+    index_speed,
+    index_throw_distance,
+    searle_max_speed,
+    searle_min_speed,
+    searle_speed,
+)
+from .parameters import (
+    COLLISION_TYPES,
+    PRESETS,
+    TABLE_1,
+    TABLE_2,
+    G,
+    Table2Row,
+    resolve_parameters,
+)
+from .reconstruction import (
+    ReconstructionCoefficients,
+    eq17_speed,
+    reconstruction_coefficients,
+    vehicle_speed,
+)
+from .throw import ThrowComponents, minimum_throw, throw_components, throw_distance
+from .units import convert, from_si, to_si
+from .vehicle import VehicleMotion, rest_separation, vehicle_motion
+from .xl_models import BILINEAR_WRAP, BilinearXL
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BILINEAR_WRAP",
+    "COLLISION_TYPES",
+    "G",
+    "INDEX_COEFFICIENTS",
+    "PRESETS",
+    "TABLE_1",
+    "TABLE_2",
+    "BilinearXL",
+    "ReconstructionCoefficients",
+    "Report",
+    "Table2Row",
+    "ThrowComponents",
+    "VehicleMotion",
+    "convert",
+    "eq17_speed",
+    "feq",
+    "from_si",
+    "hill_drag",
+    "hill_fp",
+    "index_speed",
+    "index_throw_distance",
+    "minimum_throw",
+    "reconstruction_coefficients",
+    "resolve_parameters",
+    "rest_separation",
+    "searle_max_speed",
+    "searle_min_speed",
+    "searle_speed",
+    "slide_distance",
+    "throw_components",
+    "throw_distance",
+    "to_si",
+    "vehicle_motion",
+    "vehicle_speed",
+    "__version__",
+]

@@ -1,0 +1,187 @@
+"""Throw-distance index (Eqs 12-13) and Searle's bounds on launch speed (SAE 831622).
+
+.. math::
+
+    s_p = c_1 (v_{c0} + c_2)^2                          \\quad (12)
+
+    f_{eq} = \\frac{v_{c0}^2}{2 g s_p}                  \\quad (13)
+
+Named coefficient sets of Eq 12 for wrap collisions (paper, "Throw distance index"):
+
+==================  ====================  ===========
+key                 c1 [s^2/m]            c2 [m/s]
+==================  ====================  ===========
+``"evans-smith"``   1/3.58^2              0
+``"happer"``        1/3.53^2              0.72
+==================  ====================  ===========
+
+Searle's equation gives the pedestrian *launch* speed for a total throw s, launch height H
+and a single friction coefficient mu over flight and slide:
+
+.. math::
+
+    v = \\frac{\\sqrt{2\\mu g (s - \\mu H)}}{\\cos\\theta + \\mu\\sin\\theta},\\quad
+    v_{min} = \\sqrt{\\frac{2\\mu g (s - \\mu H)}{1 + \\mu^2}}\\ (\\tan\\theta = \\mu),\\quad
+    v_{max} = \\sqrt{2\\mu g (s - \\mu H)}\\ (\\theta = 0)
+
+Reconstructionists quote v_min and v_max beside a model's vehicle speed; they are launch
+speeds, equal to the vehicle speed only for alpha = 1 and a negligible mass ratio.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+
+import numpy as np
+
+from ._validation import Checks, finish_elementwise, finite_nonneg, finite_pos, open_angle
+from .parameters import G
+
+__all__ = [
+    "INDEX_COEFFICIENTS",
+    "feq",
+    "index_throw_distance",
+    "index_speed",
+    "searle_speed",
+    "searle_min_speed",
+    "searle_max_speed",
+]
+
+INDEX_COEFFICIENTS = MappingProxyType(
+    {
+        "evans-smith": (1.0 / 3.58**2, 0.0),
+        "happer": (1.0 / 3.53**2, 0.72),
+    }
+)
+"""(c1 [s^2/m], c2 [m/s]) of Eq 12: Evans & Smith (1999) and Happer et al. (2000)."""
+
+
+def _coefficients(coefficients, c1, c2):
+    if c1 is not None or c2 is not None:
+        if c1 is None:
+            raise ValueError("c1 must be given with c2 (s^2/m, > 0)")
+        return c1, 0.0 if c2 is None else c2
+    if coefficients not in INDEX_COEFFICIENTS:
+        raise ValueError(
+            f"coefficients must be one of {tuple(INDEX_COEFFICIENTS)!r}, got {coefficients!r}"
+        )
+    return INDEX_COEFFICIENTS[coefficients]
+
+
+def feq(v_c0, s_p, *, g=G, errors="raise"):
+    """Throw-distance drag index f_eq = v_c0^2 / (2 g s_p), Eq 13, [-].
+
+    ``v_c0`` [m/s] >= 0, ``s_p`` [m] > 0.
+
+    >>> round(feq(50 / 3.6, 18.78), 3)
+    0.524
+    """
+    checks = Checks(errors)
+    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("s_p", s_p, finite_pos, "a finite throw distance > 0 m")
+    checks.require("g", g, finite_pos, "a finite acceleration > 0 m/s^2")
+    v, s = np.asarray(v_c0, float), np.asarray(s_p, float)
+    with np.errstate(all="ignore"):
+        value = v**2 / (2.0 * np.asarray(g, float) * s)
+    return finish_elementwise(checks, value)
+
+
+def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, errors="raise"):
+    """Throw distance of the empirical index, s_p = c1 (v_c0 + c2)^2, Eq 12, [m].
+
+    ``coefficients`` names a set of :data:`INDEX_COEFFICIENTS`, or give ``c1`` [s^2/m] and
+    ``c2`` [m/s] directly.
+
+    >>> v = 50 / 3.6
+    >>> round(index_throw_distance(v), 2), round(index_throw_distance(v, coefficients="happer"), 2)
+    (15.05, 17.13)
+    """
+    c1, c2 = _coefficients(coefficients, c1, c2)
+    checks = Checks(errors)
+    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("c1", c1, finite_pos, "finite and > 0 s^2/m")
+    checks.require("c2", c2, finite_nonneg, "finite and >= 0 m/s")
+    value = np.asarray(c1, float) * (np.asarray(v_c0, float) + np.asarray(c2, float)) ** 2
+    return finish_elementwise(checks, value)
+
+
+def index_speed(s_p, *, coefficients="evans-smith", c1=None, c2=None, errors="raise"):
+    """Vehicle speed of the empirical index, v_c0 = sqrt(s_p / c1) - c2, Eq 12 solved, [m/s].
+
+    A throw shorter than c1 c2^2 (the index's throw at v_c0 = 0) is outside its domain.
+
+    >>> round(index_speed(15.05) * 3.6, 1)
+    50.0
+    >>> round(index_speed(17.13, coefficients="happer") * 3.6, 1)
+    50.0
+    """
+    c1, c2 = _coefficients(coefficients, c1, c2)
+    checks = Checks(errors)
+    checks.require("s_p", s_p, finite_nonneg, "a finite throw distance >= 0 m")
+    checks.require("c1", c1, finite_pos, "finite and > 0 s^2/m")
+    checks.require("c2", c2, finite_nonneg, "finite and >= 0 m/s")
+    s = np.asarray(s_p, float)
+    c1a, c2a = np.asarray(c1, float), np.asarray(c2, float)
+    with np.errstate(all="ignore"):
+        s_min = c1a * c2a**2
+        checks.fail_where(
+            np.isfinite(s) & (s >= 0) & (s < s_min),
+            f"s_p must be >= c1 c2^2 = {float(np.max(s_min)):.4g} m, the index's throw at "
+            "v_c0 = 0",
+            s,
+        )
+        value = np.sqrt(s / c1a) - c2a
+    return finish_elementwise(checks, value)
+
+
+def _searle_checks(s_p, h, mu, errors):
+    checks = Checks(errors)
+    checks.require("s_p", s_p, finite_nonneg, "a finite throw distance >= 0 m")
+    checks.require("h", h, finite_nonneg, "a finite height >= 0 m")
+    checks.require("mu", mu, finite_pos, "a finite friction coefficient > 0")
+    s, H, m = (np.asarray(x, float) for x in (s_p, h, mu))
+    with np.errstate(invalid="ignore"):
+        checks.fail_where(
+            np.isfinite(s) & np.isfinite(H) & np.isfinite(m) & (m > 0) & (s < m * H),
+            "s_p must be >= mu h for Searle's equation (s - mu H under the root)",
+            s,
+        )
+        core = 2.0 * m * G * np.maximum(s - m * H, 0.0)
+    return checks, core, m
+
+
+def searle_speed(s_p, *, theta, h, mu, errors="raise"):
+    """Searle's launch speed for launch angle ``theta`` [deg], [m/s].
+
+    ``s_p`` total throw [m], ``h`` launch height [m], ``mu`` friction coefficient [-].
+
+    >>> round(searle_speed(18.78, theta=0.0, h=1.0, mu=0.74) * 3.6, 1)  # = searle_max_speed
+    58.3
+    """
+    checks, core, m = _searle_checks(s_p, h, mu, errors)
+    checks.require("theta", theta, open_angle, "finite with -90 < theta < 90 deg")
+    th = np.radians(np.asarray(theta, float))
+    with np.errstate(all="ignore"):
+        value = np.sqrt(core) / (np.cos(th) + m * np.sin(th))
+    return finish_elementwise(checks, value)
+
+
+def searle_min_speed(s_p, *, h, mu, errors="raise"):
+    """Searle's minimum launch speed sqrt(2 mu g (s - mu H) / (1 + mu^2)), at tan(theta) = mu,
+    [m/s].
+
+    >>> round(searle_min_speed(18.78, h=1.0, mu=0.74) * 3.6, 1)
+    46.8
+    """
+    checks, core, m = _searle_checks(s_p, h, mu, errors)
+    return finish_elementwise(checks, np.sqrt(core / (1.0 + m**2)))
+
+
+def searle_max_speed(s_p, *, h, mu, errors="raise"):
+    """Searle's maximum launch speed sqrt(2 mu g (s - mu H)), at theta = 0, [m/s].
+
+    >>> round(searle_max_speed(18.78, h=1.0, mu=0.74) * 3.6, 1)
+    58.3
+    """
+    checks, core, _ = _searle_checks(s_p, h, mu, errors)
+    return finish_elementwise(checks, np.sqrt(core))

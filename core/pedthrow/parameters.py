@@ -1,0 +1,194 @@
+"""Parameter sets of the paper: Table 1's defaults, collision-type presets and Table 2.
+
+Every default names its source. Where the paper gives a range rather than a number, the
+preset takes the paper's stated average and says so.
+
+========  ==========================  ==========================  =============================
+symbol    adult ``"wrap"``            child ``"forward"``         source
+========  ==========================  ==========================  =============================
+theta     5.9 deg                     0 deg                       wrap: average fitted launch
+                                                                  angle of the adult/reconstructed
+                                                                  data ("Adult Dummy Wrap
+                                                                  Collisions"); forward: Table 1
+phi       0 deg                       0 deg                       Table 1
+h         1.0 m                       0.4 m                       Table 1
+f_p       0.74                        0.74                        Table 1 gives 0.7 <= f_p <= 0.8;
+                                                                  0.74 is Hill's data corrected
+                                                                  for impact (Eq 21, Discussion)
+mu        = f_p                       = f_p                       Table 1
+alpha     1.0                         1.0                         Table 1 (fits to child dummies
+                                                                  gave 1.2-1.3, Table 2)
+m_c       1125 kg                     1125 kg                     Table 1
+m_p       65 kg                       30 kg                       Table 1
+x_L       bilinear (Fig 3)            0 m                         Table 1, Fig 3
+a_2       0.5 g                       0.5 g                       Table 1 (in g, reference note 5)
+g         9.81 m/s^2                  9.81 m/s^2
+========  ==========================  ==========================  =============================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+
+from .xl_models import BILINEAR_WRAP, BilinearXL
+
+__all__ = [
+    "G",
+    "COLLISION_TYPES",
+    "TABLE_1",
+    "PRESETS",
+    "TABLE_2",
+    "Table2Row",
+    "resolve_parameters",
+]
+
+G = 9.81
+"""Acceleration of gravity used by the paper, [m/s^2]."""
+
+COLLISION_TYPES = ("wrap", "forward")
+
+TABLE_1 = MappingProxyType(
+    {
+        "alpha": 1.0,
+        "theta_forward": 0.0,
+        "phi": 0.0,
+        "mu": "f_p",
+        "a_2": 0.5,
+        "f_p_range": (0.7, 0.8),
+        "h_adult": 1.0,
+        "h_child": 0.4,
+        "m_c": 1125.0,
+        "m_p_adult": 65.0,
+        "m_p_child": 30.0,
+        "x_L_forward": 0.0,
+        "x_L_wrap": "Fig 3",
+    }
+)
+"""Table 1 of the paper, "Default values of Model Parameters", as printed."""
+
+PRESETS = MappingProxyType(
+    {
+        "wrap": MappingProxyType(
+            {
+                "theta": 5.9,
+                "phi": 0.0,
+                "h": 1.0,
+                "f_p": 0.74,
+                "mu": None,
+                "alpha": 1.0,
+                "m_c": 1125.0,
+                "m_p": 65.0,
+                "x_L": BILINEAR_WRAP,
+                "g": G,
+            }
+        ),
+        "forward": MappingProxyType(
+            {
+                "theta": 0.0,
+                "phi": 0.0,
+                "h": 0.4,
+                "f_p": 0.74,
+                "mu": None,
+                "alpha": 1.0,
+                "m_c": 1125.0,
+                "m_p": 30.0,
+                "x_L": 0.0,
+                "g": G,
+            }
+        ),
+    }
+)
+"""Model parameters for the two collision types the paper treats (see the module table)."""
+
+MODEL_PARAMETERS = ("theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "m_p", "x_L", "g")
+
+
+def resolve_parameters(collision: str = "wrap", **given):
+    """Fill the parameters left as ``None`` from the preset of ``collision``.
+
+    ``mu`` left as ``None`` becomes ``f_p`` (Table 1: "μ ... f_p").
+
+    >>> p = resolve_parameters("forward", h=0.5)
+    >>> p["h"], p["theta"], p["m_p"], p["mu"]
+    (0.5, 0.0, 30.0, 0.74)
+    """
+    if collision not in PRESETS:
+        raise ValueError(f"collision must be one of {COLLISION_TYPES!r}, got {collision!r}")
+    unknown = set(given) - set(MODEL_PARAMETERS)
+    if unknown:
+        raise TypeError(f"unknown model parameter(s): {', '.join(sorted(unknown))}")
+    params = dict(PRESETS[collision])
+    for name, value in given.items():
+        if value is not None:
+            params[name] = value
+    if params["mu"] is None:
+        params["mu"] = params["f_p"]
+    return params
+
+
+@dataclass(frozen=True)
+class Table2Row:
+    """One row of Table 2, "Results of fitting the throw model to experimental data".
+
+    ``A`` and ``B`` are the printed reconstruction coefficients (Eqs 17-18); ``B`` includes a
+    mean x_L over the data set that the paper does not give (reference note 4). For the
+    forward-projection rows ``alpha`` is printed rounded to one decimal.
+    """
+
+    source: str
+    conditions: str
+    f_eq: float
+    f_p: float
+    theta: float
+    alpha: float
+    h: float
+    A: float
+    B: float
+
+    @property
+    def collision(self) -> str:
+        return "forward" if "forward" in self.conditions else "wrap"
+
+    @property
+    def key(self) -> str:
+        """Short unique key, e.g. ``"kramer-adult/dummy/wrap"``."""
+        return f"{self.source.lower()}-{self.conditions}"
+
+    def parameters(self, x_L: float | BilinearXL | None = None) -> dict:
+        """Model parameters of this row: its fitted values, Table 1's defaults for the rest.
+
+        m_p is 65 kg (adult) or 30 kg (child), m_c 1125 kg, x_L the Fig 3 model for wrap
+        rows and 0 for forward projection, unless ``x_L`` is given.
+        """
+        return resolve_parameters(
+            self.collision,
+            f_p=self.f_p,
+            theta=self.theta,
+            alpha=self.alpha,
+            h=self.h,
+            x_L=x_L,
+        )
+
+
+def _row(source, conditions, f_eq, f_p, theta, alpha, h, A, B):
+    return Table2Row(source, conditions, f_eq, f_p, theta, alpha, h, A, B)
+
+
+TABLE_2 = (
+    _row("Dettinger", "adult/reconstruction", 0.70, 0.8, 7.3, 1.0, 1.0, 3.83, 2.05),
+    _row("Hill", "adult/reconstruction", 0.64, 0.7, 5.4, 1.0, 1.0, 3.70, 1.86),
+    _row("Kramer", "adult/reconstruction", 0.65, 0.8, 5.8, 1.0, 1.0, 3.89, 1.66),
+    _row("Sturtz", "adult/reconstruction", 0.68, 0.8, 5.0, 1.0, 1.0, 3.93, 1.68),
+    _row("Kramer", "adult/dummy/wrap", 0.60, 0.7, 5.2, 1.0, 1.0, 3.70, 1.52),
+    _row("Kuhnel", "adult/dummy/wrap", 0.68, 0.8, 4.5, 1.0, 1.0, 3.95, 1.79),
+    _row("Lucchini", "adult/dummy/wrap", 0.59, 0.8, 13.1, 1.0, 1.0, 3.63, 1.76),
+    _row("Schneider", "adult/dummy/wrap", 0.74, 0.8, 4.2, 1.0, 1.0, 3.97, 1.97),
+    _row("Severy", "adult/dummy/wrap", 0.63, 0.8, 9.7, 1.0, 1.0, 3.74, 1.80),
+    _row("Stcherbatcheff", "adult/dummy/wrap", 0.42, 0.7, 35.0, 1.0, 1.0, 3.21, 1.38),
+    _row("Wood", "adult/dummy/wrap", 0.50, 0.7, 24.9, 1.0, 1.0, 3.26, 1.83),
+    _row("Lucchini", "child/forward projection", 0.46, 0.8, 0.0, 1.3, 0.4, 3.04, 0.32),
+    _row("Severy", "child/forward projection", 0.57, 0.8, 0.0, 1.2, 0.4, 3.37, 0.32),
+    _row("Sturtz", "child/forward projection", 0.55, 0.8, 0.0, 1.2, 0.4, 3.30, 0.32),
+)
+"""Table 2 as printed, row by row."""

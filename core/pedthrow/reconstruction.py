@@ -1,0 +1,293 @@
+"""Vehicle speed from throw distance: the exact inverse of Eqs 1-10, and Eqs 14-18.
+
+:func:`vehicle_speed` inverts :func:`pedthrow.throw_distance` for the same parameters, on any
+grade, with a speed-dependent x_L and in the sticking regime, by a vectorized safeguarded
+Newton iteration (analytic derivative, bracket kept for every element, bisection whenever a
+Newton step leaves it). ``s_p(v_c0)`` is continuous and increasing over the model's domain,
+so the root is unique.
+
+The reconstruction form of the paper (flat road, constant x_L, no sticking, mu = f_p) is
+
+.. math::
+
+    A_p = \\sqrt{\\frac{2 f_p g}{f_p^2 \\sin^2\\theta + f_p \\sin 2\\theta + \\cos^2\\theta}}
+                                                                         \\quad (15)
+
+    B = x_L + f_p h                                                       \\quad (16)
+
+    A = A_p \\frac{m_c + m_p}{\\alpha m_c}                                  \\quad (18)
+
+    v_{p0} = A_p \\sqrt{s_p - B}, \\qquad v_{c0} = A \\sqrt{s_p - B}          \\quad (14, 17)
+
+Under those assumptions Eq 17 is exact, and :func:`vehicle_speed` agrees with it to
+rounding. On a grade, with the bilinear x_L, or where the body sticks at ground impact, only
+:func:`vehicle_speed` is right: in the sticking regime s_p can be smaller than B.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ._validation import Checks, finite, finite_nonneg, scalar_or_array
+from .parameters import resolve_parameters
+from .throw import (
+    _HARMLESS,
+    _flight_and_slide,
+    _safe_parameters,
+    _shape,
+    check_model_parameters,
+)
+from .xl_models import BilinearXL
+
+__all__ = [
+    "vehicle_speed",
+    "reconstruction_coefficients",
+    "ReconstructionCoefficients",
+    "eq17_speed",
+]
+
+_MAX_ITER = 100
+
+
+class ReconstructionCoefficients(NamedTuple):
+    """A_p [sqrt(m)/s], A [sqrt(m)/s] and B [m] of Eqs 15, 18 and 16."""
+
+    A_p: float | np.ndarray
+    A: float | np.ndarray
+    B: float | np.ndarray
+
+
+def reconstruction_coefficients(
+    *,
+    collision: str = "wrap",
+    theta=None,
+    h=None,
+    f_p=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    v_c0=None,
+    g=None,
+    errors: str = "raise",
+) -> ReconstructionCoefficients:
+    """Coefficients A_p, A and B of the reconstruction form, Eqs 15, 16 and 18.
+
+    They assume a flat road and mu = f_p. B needs a constant x_L; with the bilinear x_L of
+    Fig 3 (the wrap preset) give ``v_c0`` [m/s] to evaluate x_L(v_c0), or pass ``x_L``.
+
+    Examples
+    --------
+    Table 2, Dettinger (adult/reconstruction): f_p = 0.8, theta = 7.3 deg, alpha = 1, h = 1 m
+    gives A = 3.83:
+
+    >>> c = reconstruction_coefficients(f_p=0.8, theta=7.3, x_L=0.0)
+    >>> round(c.A, 2), round(c.B, 2)
+    (3.83, 0.8)
+    """
+    p = resolve_parameters(
+        collision, theta=theta, h=h, f_p=f_p, alpha=alpha, m_c=m_c, m_p=m_p, x_L=x_L, g=g
+    )
+    checks = Checks(errors)
+    check_model_parameters(checks, p)
+    if isinstance(p["x_L"], BilinearXL):
+        if v_c0 is None:
+            raise ValueError(
+                "x_L is the speed-dependent model of Fig 3, so B = x_L + f_p h is not a "
+                "constant: give v_c0 (m/s) to evaluate x_L(v_c0), or a constant x_L (m)"
+            )
+        checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    shape = np.broadcast_shapes(
+        *(np.shape(v) for v in p.values() if not isinstance(v, BilinearXL)),
+        np.shape(v_c0) if v_c0 is not None else (),
+    )
+    q = _safe_parameters(p, checks, shape)
+    f = np.asarray(q["f_p"], float)
+    th = np.radians(np.asarray(q["theta"], float))
+    g_ = np.asarray(q["g"], float)
+    A_p = np.sqrt(
+        2.0 * f * g_ / (f**2 * np.sin(th) ** 2 + f * np.sin(2 * th) + np.cos(th) ** 2)
+    )  # Eq 15
+    m_c_, m_p_ = np.asarray(q["m_c"], float), np.asarray(q["m_p"], float)
+    A = A_p * (m_c_ + m_p_) / (np.asarray(q["alpha"], float) * m_c_)  # Eq 18
+    if isinstance(p["x_L"], BilinearXL):
+        v = np.asarray(v_c0, float)
+        xl = p["x_L"](np.where(np.isfinite(v), v, 0.0))
+    else:
+        xl = np.asarray(q["x_L"], float)
+    B = xl + f * np.asarray(q["h"], float)  # Eq 16
+    out = checks.finish(
+        tuple(np.broadcast_to(x, shape) for x in (A_p, A, B)), shape
+    )
+    if checks.errors == "report":
+        values, reason = out
+        return ReconstructionCoefficients(*(scalar_or_array(x) for x in values)), reason
+    return ReconstructionCoefficients(*(scalar_or_array(x) for x in out))
+
+
+def eq17_speed(s_p, A, B, *, errors: str = "raise"):
+    """v_c0 = A sqrt(s_p - B), Eq 17 (and Eq 14 with A_p for the launch speed), [m/s].
+
+    ``s_p`` [m] must be >= B [m]; A [sqrt(m)/s] > 0.
+
+    >>> round(eq17_speed(20.0, 3.83, 2.05), 3)
+    16.227
+    """
+    checks = Checks(errors)
+    checks.require("s_p", s_p, finite, "a finite throw distance in m")
+    checks.require("A", A, lambda a: np.isfinite(a) & (a > 0), "finite and > 0")
+    checks.require("B", B, finite, "finite (m)")
+    s = np.asarray(s_p, float)
+    b = np.asarray(B, float)
+    with np.errstate(invalid="ignore"):
+        checks.fail_where(
+            np.isfinite(s) & np.isfinite(b) & (s < b),
+            "s_p must be >= B for Eq 17 (the throw is shorter than the reconstruction "
+            "form's offset B = x_L + f_p h)",
+            s,
+        )
+        value = np.asarray(A, float) * np.sqrt(np.maximum(s - b, 0.0))
+    shape = np.shape(value)
+    return _scalarize(checks.finish(value, shape))
+
+
+def _scalarize(result):
+    if isinstance(result, tuple):
+        return type(result)(scalar_or_array(np.asarray(result[0])), result[1])
+    return scalar_or_array(np.asarray(result))
+
+
+def _initial_guess(S, p):
+    """Eq 17 on a flat road with x_L evaluated at an Eq-17 speed: exact where its
+    assumptions hold, a close start elsewhere."""
+    f = np.asarray(p["f_p"], float)
+    th = np.radians(np.asarray(p["theta"], float))
+    g = np.asarray(p["g"], float)
+    m_c, m_p = np.asarray(p["m_c"], float), np.asarray(p["m_p"], float)
+    A_p = np.sqrt(2 * f * g / (f**2 * np.sin(th) ** 2 + f * np.sin(2 * th) + np.cos(th) ** 2))
+    A = A_p * (m_c + m_p) / (np.asarray(p["alpha"], float) * m_c)
+    fh = f * np.asarray(p["h"], float)
+    x_L = p["x_L"]
+    if isinstance(x_L, BilinearXL):
+        # Solve v = A sqrt(S - fh - x_L(v)) piecewise: flat, ramp (a quadratic), flat.
+        v_lo = A * np.sqrt(np.maximum(S - fh - x_L.x1, 0.0))
+        v_hi = A * np.sqrt(np.maximum(S - fh - x_L.x2, 0.0))
+        m = x_L.slope
+        c = S - fh - x_L.x1 + m * x_L.v1  # v^2/A^2 + m v - c = 0
+        v_ramp = 2.0 * c / (m + np.sqrt(m * m + 4.0 * np.maximum(c, 0.0) / A**2))
+        return np.where(v_lo <= x_L.v1, v_lo, np.where(v_hi >= x_L.v2, v_hi, v_ramp))
+    return A * np.sqrt(np.maximum(S - fh - np.asarray(x_L, float), 0.0))
+
+
+def vehicle_speed(
+    s_p,
+    *,
+    collision: str = "wrap",
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+    errors: str = "raise",
+):
+    """Vehicle impact speed v_c0 from throw distance s_p: the exact inverse of
+    :func:`pedthrow.throw_distance` (Eqs 1-10) for the same parameters.
+
+    Parameters are those of :func:`pedthrow.throw_distance`, with the measured throw
+    distance ``s_p`` [m] first. A throw shorter than the model's minimum for the parameters
+    (:func:`pedthrow.minimum_throw`, the body dropped at v_c0 = 0) is outside the domain.
+
+    Returns
+    -------
+    v_c0 : float or ndarray
+        Vehicle speed at first contact, [m/s].
+
+    Examples
+    --------
+    >>> v = vehicle_speed(15.45)          # adult wrap, paper defaults
+    >>> round(v * 3.6, 1)
+    50.0
+
+    On a 5 deg downhill grade the same throw needs less speed:
+
+    >>> round(vehicle_speed(15.45, phi=-5.0) * 3.6, 1)
+    47.0
+    """
+    p = resolve_parameters(
+        collision, theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+        x_L=x_L, g=g,
+    )
+    checks = Checks(errors)
+    checks.require("s_p", s_p, finite, "a finite throw distance in m")
+    check_model_parameters(checks, p)
+    S = np.asarray(s_p, dtype=float)
+    shape = _shape(S, p)
+    S = np.broadcast_to(S, shape)
+    mask = checks.invalid_mask(shape) if not checks.ok else None
+    q = _safe_parameters(p, checks, shape)
+    if mask is not None:
+        S = np.where(mask, _HARMLESS["x_L"], S)
+
+    lo = np.zeros(shape)
+    s_min = np.broadcast_to(_flight_and_slide(lo, q)[0]["s_p"], shape)
+    short = S < s_min
+    if mask is not None:
+        short &= ~mask
+    if short.any():
+        checks.fail_where(
+            short,
+            "s_p must be at least the model's minimum throw for these parameters "
+            f"({float(s_min[short].flat[0]):.4g} m, the drop at v_c0 = 0)",
+            S,
+        )
+        S = np.where(short, s_min, S)
+
+    v = _solve(S, q, s_min, shape)
+    return _scalarize(checks.finish(v, shape))
+
+
+def _solve(S, q, s_min, shape):
+    """Safeguarded Newton on s_p(v) = S with bracket [lo, hi] for every element."""
+    guess = np.broadcast_to(_initial_guess(S, q), shape).astype(float)
+    lo = np.zeros(shape)
+    hi = np.maximum(guess * 1.25, 1.0)
+    # Grow the upper bracket until s_p(hi) >= S everywhere.
+    for _ in range(64):
+        s_hi = np.broadcast_to(_flight_and_slide(hi, q)[0]["s_p"], shape)
+        low = s_hi < S
+        if not low.any():
+            break
+        lo = np.where(low, hi, lo)
+        hi = np.where(low, hi * 2.0, hi)
+    else:
+        raise ValueError("s_p is too long for the model: no speed below 1e19 m/s reaches it")
+    v = np.clip(guess, lo, hi)
+    at_min = S <= s_min
+    v = np.where(at_min, 0.0, v)
+    done = at_min.copy()
+    for _ in range(_MAX_ITER):
+        comps, ds = _flight_and_slide(v, q, derivative=True)
+        F = np.broadcast_to(comps["s_p"], shape) - S
+        ds = np.broadcast_to(ds, shape)
+        lo = np.where(F < 0, v, lo)
+        hi = np.where(F > 0, v, hi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = F / ds
+        newton = v - step
+        bad = ~np.isfinite(newton) | (newton <= lo) | (newton >= hi) | (ds <= 0)
+        v_new = np.where(bad, 0.5 * (lo + hi), newton)
+        converged = (F == 0) | (np.abs(v_new - v) <= 2e-15 * np.maximum(v, 1e-6)) | (
+            hi - lo <= 2e-15 * np.maximum(hi, 1e-6)
+        )
+        v = np.where(done | (F == 0), v, v_new)
+        done |= converged
+        if done.all():
+            break
+    return v

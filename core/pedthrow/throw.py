@@ -1,0 +1,459 @@
+"""Throw distance from vehicle speed: flight and slide, Eqs 1-10 of Brach & Han (2001).
+
+Coordinates (Fig 2): x along the road in the direction of travel, y normal to the road. The
+road rises at the grade angle ``phi`` in the direction of travel (``phi > 0`` uphill), the
+pedestrian is launched at ``theta`` above the road surface from a height ``h`` measured
+normal to the road. Gravity has components ``-g sin(phi)`` along and ``-g cos(phi)`` normal
+to the road. The transcription writes ``theta`` in the gravity terms of Eqs 4-7; that is a
+transcription error (reference note 1), and the equations implemented are
+
+.. math::
+
+    v'_{c0} = \\frac{m_c}{m_c + m_p} v_{c0}                                   \\quad (3)
+
+    v_{p0} = \\alpha v'_{c0}                                                  \\quad (2)
+
+    t_R = \\frac{v_{p0}\\sin\\theta + \\sqrt{v_{p0}^2\\sin^2\\theta + 2 g h\\cos\\phi}}
+               {g\\cos\\phi}                                                  \\quad (5)
+
+    R = v_{p0}\\cos\\theta\\, t_R - \\tfrac12 g \\sin\\phi\\, t_R^2              \\quad (4)
+
+    v_{pRx} = v_{p0}\\cos\\theta - g\\sin\\phi\\, t_R                          \\quad (6)
+
+    v_{pRy} = v_{p0}\\sin\\theta - g\\cos\\phi\\, t_R                          \\quad (7)
+
+    v'_{pRy} = 0,\\qquad v'_{pRx} = v_{pRx} + \\mu v_{pRy}                    \\quad (8, 9)
+
+    s = \\frac{(v'_{pRx})^2}{2 g (f_p\\cos\\phi + \\sin\\phi)}                 \\quad (10)
+
+    s_p = x_L + R + s                                                         \\quad (1)
+
+Eq 9 is a Coulomb impulse: the friction impulse can stop the tangential motion but not
+reverse it (reference note 2). When ``mu |v_pRy| >= |v_pRx|`` the body *sticks*: v'_pRx = 0,
+s = 0. On a steep uphill at very low speed the body can land moving backwards
+(``v_pRx < 0``); the same impulse law then acts forwards, and a remaining backward velocity
+slides down the grade over ``(v'_pRx)^2 / [2 g (f_p cos(phi) - sin(phi))]``, counted
+negative. That case is outside the paper's discussion, but it keeps ``s_p`` continuous and
+non-decreasing in ``v_c0``.
+
+Domain: ``v_c0 >= 0``, ``|theta| < 90``, ``h >= 0``, ``f_p > 0``, ``mu >= 0``, ``alpha > 0``,
+masses ``> 0``, and ``f_p > tan|phi|`` (otherwise the body never comes to rest on the grade).
+The model was compared by the paper with data up to about 25 m/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ._validation import (
+    Checks,
+    finite_nonneg,
+    finite_pos,
+    open_angle,
+    scalar_or_array,
+)
+from .parameters import resolve_parameters
+from .xl_models import BilinearXL
+
+__all__ = ["throw_distance", "throw_components", "ThrowComponents", "minimum_throw"]
+
+_CHUNK = 8192
+
+
+def check_model_parameters(checks: Checks, p: dict) -> None:
+    """Record the domain checks of the model parameters ``p`` (after preset resolution)."""
+    checks.require("theta", p["theta"], open_angle, "finite with -90 < theta < 90 deg")
+    checks.require("phi", p["phi"], open_angle, "finite with -90 < phi < 90 deg")
+    checks.require("h", p["h"], finite_nonneg, "a finite height >= 0 m")
+    checks.require("f_p", p["f_p"], finite_pos, "a finite drag factor > 0")
+    checks.require("mu", p["mu"], finite_nonneg, "a finite impulse ratio >= 0")
+    checks.require("alpha", p["alpha"], finite_pos, "a finite speed ratio > 0")
+    checks.require("m_c", p["m_c"], finite_pos, "a finite vehicle mass > 0 kg")
+    checks.require("m_p", p["m_p"], finite_pos, "a finite pedestrian mass > 0 kg")
+    checks.require("g", p["g"], finite_pos, "a finite acceleration > 0 m/s^2")
+    if not isinstance(p["x_L"], BilinearXL):
+        checks.require("x_L", p["x_L"], finite_nonneg, "a finite distance >= 0 m")
+    with np.errstate(invalid="ignore"):
+        phi = np.radians(np.asarray(p["phi"], float))
+        f_p = np.asarray(p["f_p"], float)
+        rests = f_p * np.cos(phi) - np.abs(np.sin(phi)) > 0
+    checks.fail_where(
+        ~rests & np.isfinite(phi) & np.isfinite(f_p) & (f_p > 0),
+        "f_p must exceed tan|phi| on a graded road (f_p cos(phi) - |sin(phi)| > 0), "
+        "otherwise the pedestrian never comes to rest",
+        f_p,
+    )
+
+
+def _xl_value(x_L, v_c0):
+    if isinstance(x_L, BilinearXL):
+        return x_L(v_c0)
+    return np.asarray(x_L, dtype=float)
+
+
+def _xl_derivative(x_L, v_c0):
+    if isinstance(x_L, BilinearXL):
+        return x_L.derivative(v_c0)
+    return 0.0
+
+
+@dataclass(frozen=True)
+class ThrowComponents:
+    """Every intermediate of one throw (arrays broadcast to the call's shape), SI units.
+
+    Attributes
+    ----------
+    v_c0_prime : vehicle speed at launch, after the momentum loss of Eq 3, [m/s]
+    v_p0 : pedestrian launch speed, Eq 2, [m/s]
+    t_R : flight time from launch to ground impact, Eq 5, [s]
+    R : flight range along the road, Eq 4, [m]
+    v_pRx : velocity along the road at ground impact, Eq 6, [m/s]
+    v_pRy : velocity normal to the road at ground impact (negative), Eq 7, [m/s]
+    v_pRx_prime : velocity along the road after the ground impact, Eq 9 with the Coulomb
+        limit, [m/s]
+    s : slide distance from ground impact to rest, Eq 10 (negative for a backward slide), [m]
+    x_L : travel between primary and secondary impact, [m]
+    s_p : throw distance, Eq 1, [m]
+    stuck : True where the ground-impact impulse stopped the body (s = 0)
+    """
+
+    v_c0_prime: np.ndarray
+    v_p0: np.ndarray
+    t_R: np.ndarray
+    R: np.ndarray
+    v_pRx: np.ndarray
+    v_pRy: np.ndarray
+    v_pRx_prime: np.ndarray
+    s: np.ndarray
+    x_L: np.ndarray
+    s_p: np.ndarray
+    stuck: np.ndarray
+
+    def _replace_all(self, func):
+        values = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "stuck":
+                values[f.name] = value
+            else:
+                values[f.name] = func(value)
+        return ThrowComponents(**values)
+
+    def as_dict(self) -> dict:
+        return {f.name: scalar_or_array(getattr(self, f.name)) for f in fields(self)}
+
+
+def _flight_and_slide(v_c0, p, *, derivative=False):
+    """Eqs 1-10 evaluated with numpy broadcasting; all inputs validated.
+
+    Returns ``(components_dict, ds_p/dv_c0 or None)``.
+    """
+    v = np.asarray(v_c0, dtype=float)
+    g = np.asarray(p["g"], float)
+    h = np.asarray(p["h"], float)
+    mu = np.asarray(p["mu"], float)
+    f_p = np.asarray(p["f_p"], float)
+    th = np.radians(np.asarray(p["theta"], float))
+    ph = np.radians(np.asarray(p["phi"], float))
+    sn, cs = np.sin(th), np.cos(th)
+    sp, cp = np.sin(ph), np.cos(ph)
+    m_c = np.asarray(p["m_c"], float)
+    m_p = np.asarray(p["m_p"], float)
+
+    mass_ratio = m_c / (m_c + m_p)
+    v_c0_prime = mass_ratio * v  # Eq 3
+    k = np.asarray(p["alpha"], float) * mass_ratio
+    v_p0 = k * v  # Eq 2
+    a = v_p0 * sn  # launch velocity normal to the road
+    W = np.sqrt(a * a + 2.0 * g * h * cp)  # |v_pRy|, the impact speed normal to the road
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # Eq 5, written without cancellation for downward launches (a < 0):
+        # (a + W)(W - a) = 2 g h cos(phi).
+        t_up = (a + W) / (g * cp)
+        t_down = np.where(W - a > 0, 2.0 * h / (W - a), 0.0)
+    t_R = np.where(a >= 0, t_up, t_down)
+    v_pRx = v_p0 * cs - g * sp * t_R  # Eq 6
+    R = (v_p0 * cs - 0.5 * g * sp * t_R) * t_R  # Eq 4
+    v_pRy = -W  # Eq 7: v_p0 sin(theta) - g cos(phi) t_R = -W exactly
+    # Eq 9 with the Coulomb limit: the impulse mu*W opposes the tangential motion.
+    remaining = np.abs(v_pRx) - mu * W
+    stuck = remaining <= 0
+    v_pRx_prime = np.where(stuck, 0.0, np.sign(v_pRx) * remaining)
+    forward = v_pRx_prime >= 0
+    decel = np.where(forward, f_p * cp + sp, f_p * cp - sp)  # > 0 by the domain check
+    s = np.where(forward, 1.0, -1.0) * v_pRx_prime**2 / (2.0 * g * decel)  # Eq 10
+    x_L = _xl_value(p["x_L"], v)
+    s_p = x_L + R + s  # Eq 1
+
+    comps = dict(
+        v_c0_prime=v_c0_prime,
+        v_p0=v_p0,
+        t_R=t_R,
+        R=R,
+        v_pRx=v_pRx,
+        v_pRy=v_pRy,
+        v_pRx_prime=v_pRx_prime,
+        s=s,
+        x_L=x_L,
+        s_p=s_p,
+        stuck=stuck,
+    )
+    if not derivative:
+        return comps, None
+
+    # d/dv_p0 of each piece (chain rule; dW/dv_p0 = sin(theta) a/W).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a_over_W = np.where(W > 0, a / W, np.sign(sn))
+    dW = sn * a_over_W
+    dt = sn * t_R * np.where(W > 0, 1.0 / W, 0.0)  # = sin(theta) t_R / W
+    dR = cs * t_R + v_pRx * dt
+    dvx = cs - g * sp * dt
+    dvxp = np.where(stuck, 0.0, dvx - np.sign(v_pRx) * mu * dW)
+    ds = v_pRx_prime * dvxp / (g * decel) * np.where(forward, 1.0, -1.0)
+    ds_p = _xl_derivative(p["x_L"], v) + k * (dR + ds)
+    return comps, ds_p
+
+
+def _fast_scalar_throw(v: np.ndarray, p: dict) -> np.ndarray | None:
+    """Eqs 1-10 for a large 1-D speed array and scalar parameters, chunked so that the
+    temporaries stay in cache. Returns None where the general path is needed (a body
+    landing backwards on an uphill grade)."""
+    g, h, mu, f_p = (float(p[n]) for n in ("g", "h", "mu", "f_p"))
+    th, ph = np.radians(float(p["theta"])), np.radians(float(p["phi"]))
+    sn, cs, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
+    if sn < 0 or sp > 0:
+        return None  # the general path handles downward launches and uphill grades
+    m_c, m_p = float(p["m_c"]), float(p["m_p"])
+    k = float(p["alpha"]) * m_c / (m_c + m_p)
+    ka = k * sn
+    C = 2.0 * g * h * cp
+    inv_gcp = 1.0 / (g * cp)
+    kc = k * cs
+    half_gsp = 0.5 * g * sp
+    slide_k = 1.0 / (2.0 * g * (f_p * cp + sp))
+    x_L = p["x_L"]
+    bilinear = isinstance(x_L, BilinearXL)
+    if bilinear:
+        xl_off = x_L.x1 - x_L.slope * x_L.v1
+    else:
+        xl_const = float(x_L)
+
+    out = np.empty_like(v)
+    n = v.shape[0]
+    buf = np.empty((4, min(n, _CHUNK)))
+    for i in range(0, n, _CHUNK):
+        vv = v[i : i + _CHUNK]
+        m = vv.shape[0]
+        t, W, u, tmp = buf[0, :m], buf[1, :m], buf[2, :m], buf[3, :m]
+        o = out[i : i + _CHUNK]
+        # a = k sin(theta) v ; W = sqrt(a^2 + C) ; t_R = (a + W)/(g cos(phi))
+        np.multiply(vv, ka, out=t)
+        np.multiply(t, t, out=W)
+        W += C
+        np.sqrt(W, out=W)
+        t += W
+        t *= inv_gcp
+        # u = k cos(theta) v - g sin(phi) t / 2 ; R = u t ; v_pRx = u - g sin(phi) t / 2
+        np.multiply(vv, kc, out=u)
+        if half_gsp:
+            np.multiply(t, half_gsp, out=tmp)
+            u -= tmp
+            np.multiply(u, t, out=o)  # R
+            u -= tmp  # v_pRx (> 0 here: downhill)
+        else:
+            np.multiply(u, t, out=o)  # R
+        # v'_pRx = max(v_pRx - mu W, 0) ; s = v'^2 / (2 g (f_p cos(phi) + sin(phi)))
+        W *= mu
+        u -= W
+        np.maximum(u, 0.0, out=u)
+        u *= u
+        u *= slide_k
+        o += u
+        if bilinear:
+            np.clip(vv, x_L.v1, x_L.v2, out=tmp)
+            tmp *= x_L.slope
+            tmp += xl_off
+            o += tmp
+        elif xl_const:
+            o += xl_const
+    return out
+
+
+def _prepare(v_c0, collision, errors, given):
+    p = resolve_parameters(collision, **given)
+    checks = Checks(errors)
+    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    check_model_parameters(checks, p)
+    return p, checks
+
+
+def _safe_parameters(p: dict, checks: Checks, shape) -> dict:
+    """Replace invalid elements by harmless values so that the kernel runs warning-free;
+    their results are overwritten with NaN afterwards."""
+    if checks.ok:
+        return p
+    return {
+        name: value
+        if isinstance(value, BilinearXL)
+        else np.where(checks.invalid_mask(shape), _HARMLESS[name], value)
+        for name, value in p.items()
+    }
+
+
+_HARMLESS = {
+    "theta": 0.0,
+    "phi": 0.0,
+    "h": 1.0,
+    "f_p": 0.7,
+    "mu": 0.7,
+    "alpha": 1.0,
+    "m_c": 1125.0,
+    "m_p": 65.0,
+    "x_L": 0.0,
+    "g": 9.81,
+}
+
+
+def _shape(v_c0, p) -> tuple[int, ...]:
+    arrays = [np.asarray(v_c0)] + [
+        np.asarray(value) for value in p.values() if not isinstance(value, BilinearXL)
+    ]
+    return np.broadcast_shapes(*(a.shape for a in arrays))
+
+
+def throw_distance(
+    v_c0,
+    *,
+    collision: str = "wrap",
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+    errors: str = "raise",
+):
+    """Pedestrian throw distance s_p from vehicle impact speed v_c0, Eqs 1-10.
+
+    Every model parameter left as ``None`` takes the value of the ``collision`` preset
+    (:data:`pedthrow.PRESETS`); ``mu`` left as ``None`` equals ``f_p``. All arguments
+    broadcast like numpy arrays.
+
+    Parameters
+    ----------
+    v_c0 : array_like
+        Vehicle speed at first contact, [m/s], >= 0.
+    collision : {"wrap", "forward"}
+        Preset for the parameters not given: adult wrap or child forward projection.
+    theta : array_like
+        Launch angle above the road surface, [deg], -90 < theta < 90.
+    phi : array_like
+        Road grade angle, positive uphill in the direction of travel, [deg].
+    h : array_like
+        Pedestrian centre-of-gravity height at launch, normal to the road, [m], >= 0.
+    f_p : array_like
+        Pedestrian-ground drag factor, [-], > tan|phi|.
+    mu : array_like
+        Ground-impact impulse ratio, [-], >= 0. Default: ``f_p``.
+    alpha : array_like
+        Ratio of pedestrian launch speed to vehicle speed at launch, [-], > 0.
+    m_c, m_p : array_like
+        Vehicle and pedestrian mass, [kg], > 0.
+    x_L : array_like or BilinearXL
+        Travel between primary and secondary impact, [m], or a speed-dependent model.
+    g : float
+        Acceleration of gravity, [m/s^2]. Default 9.81.
+    errors : {"raise", "nan", "report"}
+        What to do with input outside the model's domain (see :mod:`pedthrow`).
+
+    Returns
+    -------
+    s_p : float or ndarray
+        Throw distance from first contact to rest, [m].
+
+    Examples
+    --------
+    An adult wrap collision at 50 km/h with the paper's defaults:
+
+    >>> round(throw_distance(50 / 3.6), 2)
+    15.45
+
+    A child forward projection (Table 1 defaults), flat road:
+
+    >>> round(throw_distance(10.0, collision="forward"), 3)
+    6.83
+    """
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    p, checks = _prepare(v_c0, collision, errors, given)
+    v = np.asarray(v_c0, dtype=float)
+    shape = _shape(v, p)
+    if checks.ok and v.ndim == 1 and v.size >= _CHUNK and shape == v.shape:
+        fast = _fast_scalar_throw(v, p)
+        if fast is not None:
+            return checks.finish(fast, shape)
+    safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
+    comps, _ = _flight_and_slide(safe_v, _safe_parameters(p, checks, shape))
+    return _finish(checks, comps["s_p"], shape)
+
+
+def _finish(checks: Checks, value, shape):
+    result = checks.finish(np.broadcast_to(value, shape), shape)
+    if isinstance(result, tuple):
+        return type(result)(scalar_or_array(result[0]), result[1])
+    return scalar_or_array(np.array(result) if result.ndim else result)
+
+
+def throw_components(
+    v_c0,
+    *,
+    collision: str = "wrap",
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+    errors: str = "raise",
+) -> ThrowComponents:
+    """Every intermediate quantity of Eqs 1-10 for a throw (see :class:`ThrowComponents`).
+
+    Parameters are those of :func:`throw_distance`.
+
+    Examples
+    --------
+    >>> c = throw_components(10.0, collision="forward")
+    >>> round(float(c.t_R), 4), round(float(c.R), 3), bool(c.stuck)
+    (0.2856, 2.781, False)
+    """
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    p, checks = _prepare(v_c0, collision, errors, given)
+    v = np.asarray(v_c0, dtype=float)
+    shape = _shape(v, p)
+    safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
+    comps, _ = _flight_and_slide(safe_v, _safe_parameters(p, checks, shape))
+    result = ThrowComponents(**{k: np.broadcast_to(val, shape).copy() for k, val in comps.items()})
+    return checks.finish(result, shape)
+
+
+def minimum_throw(*, collision: str = "wrap", errors: str = "raise", **params):
+    """The shortest throw the model gives for these parameters, s_p at v_c0 -> 0, [m].
+
+    :func:`pedthrow.vehicle_speed` refuses shorter throws. At v_c0 = 0 the body drops from
+    height ``h``: s_p = x_L(0) - h tan(phi) (plus a backward slide on a steep uphill).
+
+    >>> minimum_throw(collision="forward")
+    0.0
+    """
+    return throw_distance(0.0, collision=collision, errors=errors, **params)

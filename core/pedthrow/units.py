@@ -1,0 +1,92 @@
+"""Unit conversions for the layers above the core (Excel, CLI), with strict unit names.
+
+The core works in SI (m/s, m, kg) with angles in degrees. Speeds: ``"m/s"``, ``"km/h"``,
+``"mph"``; lengths: ``"m"``, ``"ft"``; masses: ``"kg"``, ``"lb"``. The factors are exact by
+definition (international foot and pound). A name not listed is an error, never a default.
+
+>>> to_si(50.0, "km/h")
+13.88888888888889
+>>> round(from_si(13.88888888888889, "mph"), 6)
+31.068560
+>>> to_si(1.0, "kmh")
+Traceback (most recent call last):
+...
+ValueError: unit must be one of 'm/s', 'km/h', 'mph', 'm', 'ft', 'kg', 'lb' (got 'kmh')
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+
+import numpy as np
+
+__all__ = [
+    "SPEED_UNITS",
+    "LENGTH_UNITS",
+    "MASS_UNITS",
+    "UNIT_SYSTEMS",
+    "to_si",
+    "from_si",
+    "convert",
+    "unit_kind",
+]
+
+SPEED_UNITS = MappingProxyType({"m/s": 1.0, "km/h": 1.0 / 3.6, "mph": 0.44704})
+LENGTH_UNITS = MappingProxyType({"m": 1.0, "ft": 0.3048})
+MASS_UNITS = MappingProxyType({"kg": 1.0, "lb": 0.45359237})
+_ALL = {**SPEED_UNITS, **LENGTH_UNITS, **MASS_UNITS}
+_KIND = {
+    **{u: "speed" for u in SPEED_UNITS},
+    **{u: "length" for u in LENGTH_UNITS},
+    **{u: "mass" for u in MASS_UNITS},
+}
+
+UNIT_SYSTEMS = MappingProxyType(
+    {
+        "m/s": MappingProxyType({"speed": "m/s", "length": "m", "mass": "kg"}),
+        "km/h": MappingProxyType({"speed": "km/h", "length": "m", "mass": "kg"}),
+        "mph": MappingProxyType({"speed": "mph", "length": "ft", "mass": "lb"}),
+    }
+)
+"""The unit systems the Excel and CLI layers offer, keyed by their speed unit."""
+
+
+def _factor(unit: str) -> float:
+    if not isinstance(unit, str) or unit not in _ALL:
+        names = ", ".join(repr(u) for u in _ALL)
+        raise ValueError(f"unit must be one of {names} (got {unit!r})")
+    return _ALL[unit]
+
+
+def unit_kind(unit: str) -> str:
+    """``"speed"``, ``"length"`` or ``"mass"``."""
+    _factor(unit)
+    return _KIND[unit]
+
+
+def to_si(value, unit: str):
+    """``value`` in ``unit`` expressed in m/s, m or kg."""
+    f = _factor(unit)
+    out = np.asarray(value, dtype=float) * f
+    return float(out) if out.ndim == 0 else out
+
+
+def from_si(value, unit: str):
+    """``value`` in m/s, m or kg expressed in ``unit``."""
+    f = _factor(unit)
+    out = np.asarray(value, dtype=float) / f
+    return float(out) if out.ndim == 0 else out
+
+
+def convert(value, from_unit: str, to_unit: str):
+    """Convert between two units of the same kind.
+
+    >>> convert(30.0, "mph", "km/h")
+    48.28032
+    """
+    if unit_kind(from_unit) != unit_kind(to_unit):
+        raise ValueError(
+            f"cannot convert {unit_kind(from_unit)} ({from_unit!r}) to "
+            f"{unit_kind(to_unit)} ({to_unit!r})"
+        )
+    return from_si(to_si(value, from_unit), to_unit)
