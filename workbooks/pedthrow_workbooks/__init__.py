@@ -1,0 +1,1 @@
+"""pedthrow_workbooks: openpyxl generator of the pedthrow template workbooks."""
