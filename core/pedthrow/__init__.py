@@ -47,6 +47,19 @@ from .reconstruction import (
     vehicle_speed,
 )
 from .throw import ThrowComponents, minimum_throw, throw_components, throw_distance
+from .uncertainty import (
+    FIG6_SPREADS,
+    SPREAD_PRESETS,
+    Normal,
+    Sensitivity,
+    SensitivityRow,
+    SpeedRange,
+    TruncatedNormal,
+    Uniform,
+    parse_distribution,
+    sensitivity,
+    speed_range,
+)
 from .units import convert, from_si, to_si
 from .vehicle import VehicleMotion, rest_separation, vehicle_motion
 from .xl_models import BILINEAR_WRAP, BilinearXL
@@ -89,4 +102,16 @@ __all__ = [
     "vehicle_motion",
     "vehicle_speed",
     "__version__",
+    # uncertainty.py: speed ranges and sensitivity
+    "FIG6_SPREADS",
+    "SPREAD_PRESETS",
+    "Normal",
+    "Sensitivity",
+    "SensitivityRow",
+    "SpeedRange",
+    "TruncatedNormal",
+    "Uniform",
+    "parse_distribution",
+    "sensitivity",
+    "speed_range",
 ]

@@ -1,0 +1,744 @@
+"""Speed ranges and sensitivity for a measured throw: Monte Carlo through the exact inverse.
+
+A court wants a range, not a point. :func:`speed_range` draws every uncertain parameter
+(and the measured throw distance itself) from a stated distribution, solves each draw with
+the exact inverse :func:`pedthrow.vehicle_speed` (Eqs 1-10), and reports percentiles of the
+vehicle speed. :func:`sensitivity` gives the change of the reconstructed speed per unit change
+of each parameter at the case's values, and the one-at-a-time range that some peer tools
+report.
+
+Distributions
+-------------
+A parameter is either fixed (a plain number, or ``None`` for the collision preset) or one of
+
+* :class:`Normal` ``(mean, sd)``
+* :class:`TruncatedNormal` ``(mean, sd, low, high)`` -- a normal restricted to [low, high]
+* :class:`Uniform` ``(low, high)``
+
+all drawn by inverse CDF from a seeded :class:`numpy.random.Generator` (vectorized, no
+rejection loops). :func:`parse_distribution` reads the text forms ``"N(0.8, 0.2)"``,
+``"TN(0.8, 0.2, 0.7, 0.9)"``, ``"U(0.7, 0.8)"`` and ``"0.74"`` for the Excel and CLI layers.
+
+Domains: what happens to a spread that leaves the model's domain
+----------------------------------------------------------------
+Each parameter has a domain (``f_p > 0``, ``h >= 0``, ``|theta| < 90``, ...; see
+:data:`PARAMETER_DOMAINS`). The paper's own Fig 6 setting f_p ~ N(0.80, 0.20) puts about
+3e-5 of its mass below 0, and a careful analyst means "normal, restricted to physical
+values" by it. The rule implemented:
+
+* a :class:`Normal` with at most :data:`AUTO_TRUNCATION_LIMIT` (0.1 %) of its mass outside the
+  domain is truncated to the domain automatically: every draw that falls outside is redrawn
+  from the normal truncated to the domain (exactly the truncated normal, no sample is
+  dropped) and the number of redrawn samples is reported per parameter in
+  :attr:`SpeedRange.truncated`. Truncating a mass m moves any percentile by at most m in
+  probability (the 5th percentile becomes at worst the 5.1th);
+* a :class:`Normal` with more mass outside is an error: say how it is bounded with a
+  :class:`TruncatedNormal`;
+* a :class:`TruncatedNormal` or :class:`Uniform` whose bounds reach outside the domain is an
+  error (a bound may sit on the domain's edge, e.g. ``low=0`` for f_p);
+* a combination outside the joint domain (f_p <= tan|phi| on a grade, a throw shorter than
+  the model's minimum throw for the drawn parameters) is an error naming the condition and
+  the number of offending samples.
+
+``mu`` left as ``None`` follows ``f_p`` draw by draw (Table 1: mu = f_p), as in the paper's
+Monte Carlo sample of Fig 6.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import NamedTuple
+
+import numpy as np
+from scipy.special import ndtr, ndtri
+
+from .parameters import MODEL_PARAMETERS, resolve_parameters
+from .reconstruction import vehicle_speed
+from .xl_models import BilinearXL
+
+__all__ = [
+    "AUTO_TRUNCATION_LIMIT",
+    "FIG6_SPREADS",
+    "PARAMETER_DOMAINS",
+    "SPREAD_PRESETS",
+    "Normal",
+    "Sensitivity",
+    "SensitivityRow",
+    "SpeedRange",
+    "TruncatedNormal",
+    "Uniform",
+    "parse_distribution",
+    "sensitivity",
+    "speed_range",
+]
+
+AUTO_TRUNCATION_LIMIT = 1e-3
+"""Largest probability mass of a :class:`Normal` outside its parameter's domain that is
+truncated automatically (see the module notes); more is an error."""
+
+
+class _Domain(NamedTuple):
+    low: float
+    high: float
+    low_open: bool
+    high_open: bool
+    text: str
+
+
+PARAMETER_DOMAINS = MappingProxyType(
+    {
+        "s_p": _Domain(0.0, math.inf, False, True, "s_p >= 0 m"),
+        "theta": _Domain(-90.0, 90.0, True, True, "-90 < theta < 90 deg"),
+        "phi": _Domain(-90.0, 90.0, True, True, "-90 < phi < 90 deg"),
+        "h": _Domain(0.0, math.inf, False, True, "h >= 0 m"),
+        "f_p": _Domain(0.0, math.inf, True, True, "f_p > 0"),
+        "mu": _Domain(0.0, math.inf, False, True, "mu >= 0"),
+        "alpha": _Domain(0.0, math.inf, True, True, "alpha > 0"),
+        "m_c": _Domain(0.0, math.inf, True, True, "m_c > 0 kg"),
+        "m_p": _Domain(0.0, math.inf, True, True, "m_p > 0 kg"),
+        "x_L": _Domain(0.0, math.inf, False, True, "x_L >= 0 m"),
+        "g": _Domain(0.0, math.inf, True, True, "g > 0 m/s^2"),
+    }
+)
+"""Domain of each parameter, for the checks on its distribution (same as the core's)."""
+
+# Order of the random streams: each parameter draws from its own child of the seed, so making
+# one more parameter random does not change the draws of the others.
+_STREAMS = ("s_p", *MODEL_PARAMETERS)
+_CHUNK = 65536  # inverse solved in chunks that stay in cache
+
+
+def _check_real(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise ValueError(f"{name} must be a real number (got {value!r})")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite (got {value!r})")
+    return value
+
+
+def _std_truncnorm_ppf(u: np.ndarray, a: float, b: float) -> np.ndarray:
+    """Inverse CDF of the standard normal truncated to [a, b], for uniforms u in [0, 1).
+
+    Computed in the lower tail (by reflection when a >= 0) so that far tails keep their
+    precision."""
+    if a >= 0:
+        return -_std_truncnorm_ppf(1.0 - u, -b, -a)
+    Fa, Fb = ndtr(a), ndtr(b)
+    x = ndtri(Fa + u * (Fb - Fa))
+    return np.clip(x, a, b)
+
+
+@dataclass(frozen=True)
+class Normal:
+    """Normal distribution N(mean, sd) of a parameter, in the parameter's unit.
+
+    ``sd = 0`` is allowed and gives the fixed value ``mean``.
+
+    >>> str(Normal(0.8, 0.2))
+    'N(0.8, 0.2)'
+    """
+
+    mean: float
+    sd: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mean", _check_real("Normal mean", self.mean))
+        object.__setattr__(self, "sd", _check_real("Normal sd", self.sd))
+        if self.sd < 0:
+            raise ValueError(f"Normal sd must be >= 0 (got {self.sd!r})")
+
+    @property
+    def nominal(self) -> float:
+        """The case's value: the mean."""
+        return self.mean
+
+    def scaled(self, factor: float) -> Normal:
+        """The same distribution in a unit ``factor`` times smaller (value * factor)."""
+        return Normal(self.mean * factor, self.sd * abs(factor))
+
+    def ppf(self, q) -> np.ndarray:
+        """Quantile at probability ``q`` (0 < q < 1)."""
+        return self.mean + self.sd * ndtri(np.asarray(q, float))
+
+    def _uniforms_to_values(self, u: np.ndarray) -> np.ndarray:
+        return self.mean + self.sd * ndtri(u)
+
+    def __str__(self) -> str:
+        return f"N({self.mean:g}, {self.sd:g})"
+
+
+@dataclass(frozen=True)
+class TruncatedNormal:
+    """Normal N(mean, sd) restricted to [low, high] (renormalised), in the parameter's unit.
+
+    ``mean`` is the mean of the untruncated normal and must lie in [low, high]; either bound
+    may be infinite.
+
+    >>> d = TruncatedNormal(0.8, 0.2, 0.7, 0.9)
+    >>> round(float(d.ppf(0.5)), 12)
+    0.8
+    """
+
+    mean: float
+    sd: float
+    low: float = -math.inf
+    high: float = math.inf
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mean", _check_real("TruncatedNormal mean", self.mean))
+        object.__setattr__(self, "sd", _check_real("TruncatedNormal sd", self.sd))
+        for name in ("low", "high"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or value is None or not np.isscalar(value):
+                raise ValueError(f"TruncatedNormal {name} must be a real number (got {value!r})")
+            value = float(value)
+            if math.isnan(value):
+                raise ValueError(f"TruncatedNormal {name} must not be NaN")
+            object.__setattr__(self, name, value)
+        if self.sd < 0:
+            raise ValueError(f"TruncatedNormal sd must be >= 0 (got {self.sd!r})")
+        if not self.low < self.high:
+            raise ValueError(
+                f"TruncatedNormal needs low < high (got low = {self.low!r}, high = {self.high!r})"
+            )
+        if not self.low <= self.mean <= self.high:
+            raise ValueError(
+                f"TruncatedNormal mean must lie in [low, high] (got mean = {self.mean!r}, "
+                f"low = {self.low!r}, high = {self.high!r})"
+            )
+
+    @property
+    def nominal(self) -> float:
+        """The case's value: the mean of the untruncated normal (the mode)."""
+        return self.mean
+
+    def scaled(self, factor: float) -> TruncatedNormal:
+        lo, hi = sorted((self.low * factor, self.high * factor))
+        return TruncatedNormal(self.mean * factor, self.sd * abs(factor), lo, hi)
+
+    def ppf(self, q) -> np.ndarray:
+        return self._uniforms_to_values(np.asarray(q, float))
+
+    def _uniforms_to_values(self, u: np.ndarray) -> np.ndarray:
+        if self.sd == 0:
+            return np.full(np.shape(u), self.mean)
+        a = (self.low - self.mean) / self.sd
+        b = (self.high - self.mean) / self.sd
+        return np.clip(self.mean + self.sd * _std_truncnorm_ppf(u, a, b), self.low, self.high)
+
+    def __str__(self) -> str:
+        return f"TN({self.mean:g}, {self.sd:g}, {self.low:g}, {self.high:g})"
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """Uniform distribution on [low, high], in the parameter's unit (``low == high``: fixed).
+
+    >>> Uniform(0.7, 0.8).nominal
+    0.75
+    """
+
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "low", _check_real("Uniform low", self.low))
+        object.__setattr__(self, "high", _check_real("Uniform high", self.high))
+        if not self.low <= self.high:
+            raise ValueError(
+                f"Uniform needs low <= high (got low = {self.low!r}, high = {self.high!r})"
+            )
+
+    @property
+    def nominal(self) -> float:
+        """The case's value: the midpoint."""
+        return 0.5 * (self.low + self.high)
+
+    def scaled(self, factor: float) -> Uniform:
+        lo, hi = sorted((self.low * factor, self.high * factor))
+        return Uniform(lo, hi)
+
+    def ppf(self, q) -> np.ndarray:
+        return self._uniforms_to_values(np.asarray(q, float))
+
+    def _uniforms_to_values(self, u: np.ndarray) -> np.ndarray:
+        return self.low + (self.high - self.low) * u
+
+    def __str__(self) -> str:
+        return f"U({self.low:g}, {self.high:g})"
+
+
+Distribution = Normal | TruncatedNormal | Uniform
+
+FIG6_SPREADS = MappingProxyType({"f_p": Normal(0.80, 0.20), "theta": Normal(4.21, 0.80)})
+"""The paper's Monte Carlo setting (Fig 6, Schneider's data): f_p ~ N(0.80, 0.20) and
+theta ~ N(4.21 deg, 0.80 deg), all other parameters at their defaults.
+Use as ``speed_range(s_p, **FIG6_SPREADS)``."""
+
+SPREAD_PRESETS = MappingProxyType({"fig6": FIG6_SPREADS})
+"""Named spread presets for the layers (``pedthrow range --preset fig6``)."""
+
+_PARSE_FORMS = {
+    "n": (Normal, 2),
+    "normal": (Normal, 2),
+    "tn": (TruncatedNormal, 4),
+    "truncnormal": (TruncatedNormal, 4),
+    "truncatednormal": (TruncatedNormal, 4),
+    "u": (Uniform, 2),
+    "uniform": (Uniform, 2),
+}
+_CALL = re.compile(r"^\s*([A-Za-z_ ]+?)\s*\((.*)\)\s*$")
+
+
+def parse_distribution(text: str) -> float | Distribution:
+    """Read a distribution from text: ``"N(mean, sd)"``, ``"TN(mean, sd, low, high)"``,
+    ``"U(low, high)"`` (or ``normal``, ``truncnormal``, ``uniform``; any case), or a number
+    for a fixed value. Bounds of ``TN`` may be ``inf``/``-inf``.
+
+    >>> parse_distribution("N(0.80, 0.20)")
+    Normal(mean=0.8, sd=0.2)
+    >>> parse_distribution(" u(0.7,0.8) ")
+    Uniform(low=0.7, high=0.8)
+    >>> parse_distribution("0.74")
+    0.74
+    """
+    forms = "a number, N(mean, sd), TN(mean, sd, low, high) or U(low, high)"
+    if not isinstance(text, str):
+        raise ValueError(f"a distribution must be given as text: {forms} (got {text!r})")
+    try:
+        value = float(text)
+    except ValueError:
+        pass
+    else:
+        if not math.isfinite(value):
+            raise ValueError(f"a fixed value must be finite (got {text!r})")
+        return value
+    match = _CALL.match(text)
+    key = match.group(1).replace(" ", "").replace("_", "").lower() if match else None
+    if key not in _PARSE_FORMS:
+        raise ValueError(f"cannot read {text!r} as a distribution: give {forms}")
+    cls, count = _PARSE_FORMS[key]
+    parts = [p.strip() for p in match.group(2).split(",")]
+    try:
+        args = [float(p) for p in parts]
+    except ValueError:
+        args = None
+    if args is None or len(args) != count:
+        raise ValueError(f"cannot read {text!r}: {cls.__name__} takes {count} numbers ({forms})")
+    return cls(*args)
+
+
+def _is_distribution(value) -> bool:
+    return isinstance(value, Normal | TruncatedNormal | Uniform)
+
+
+def _domain_mass_outside(dist: Normal, dom: _Domain) -> float:
+    if dist.sd == 0:
+        return 0.0
+    below = ndtr((dom.low - dist.mean) / dist.sd) if math.isfinite(dom.low) else 0.0
+    above = ndtr((dist.mean - dom.high) / dist.sd) if math.isfinite(dom.high) else 0.0
+    return float(below + above)
+
+
+def _check_distribution(name: str, dist: Distribution) -> None:
+    """Refuse a spread that leaves the parameter's domain (module notes)."""
+    dom = PARAMETER_DOMAINS[name]
+    if isinstance(dist, Normal):
+        mass = _domain_mass_outside(dist, dom)
+        if mass > AUTO_TRUNCATION_LIMIT:
+            raise ValueError(
+                f"{name} ~ {dist} puts {mass:.3g} of its probability outside {name}'s domain "
+                f"({dom.text}), more than the {AUTO_TRUNCATION_LIMIT:g} truncated automatically:"
+                f" give a TruncatedNormal(mean, sd, low, high) that says how it is bounded"
+            )
+        if not (dom.low < dist.mean < dom.high or (dist.mean == dom.low and not dom.low_open)):
+            raise ValueError(f"{name} ~ {dist}: the mean must lie in {name}'s domain ({dom.text})")
+        return
+    low, high = dist.low, dist.high
+    if low < dom.low or high > dom.high:
+        raise ValueError(
+            f"{name} ~ {dist} reaches outside {name}'s domain ({dom.text}): keep its bounds "
+            f"within [{dom.low:g}, {dom.high:g}]"
+        )
+    degenerate_on_open_edge = (low == high) and (
+        (dom.low_open and low == dom.low) or (dom.high_open and high == dom.high)
+    )
+    if degenerate_on_open_edge:
+        raise ValueError(f"{name} ~ {dist} is fixed on the edge of {name}'s domain ({dom.text})")
+
+
+def _interior(x: np.ndarray, dom: _Domain) -> np.ndarray:
+    """Keep draws strictly inside open domain edges (a uniform draw of exactly 0.0 would
+    otherwise put a bound-on-the-edge sample on the edge)."""
+    low = np.nextafter(dom.low, math.inf) if dom.low_open else dom.low
+    high = np.nextafter(dom.high, -math.inf) if dom.high_open else dom.high
+    if math.isinf(dom.low) and math.isinf(dom.high):
+        return x
+    return np.clip(x, low, high)
+
+
+def _as_sampled(name: str, dist: Distribution) -> Distribution:
+    """The distribution the sample follows: a Normal truncated to the parameter's domain."""
+    dom = PARAMETER_DOMAINS[name]
+    if isinstance(dist, Normal) and dist.sd > 0 and _domain_mass_outside(dist, dom) > 0:
+        return TruncatedNormal(dist.mean, dist.sd, dom.low, dom.high)
+    return dist
+
+
+def _stream(seed: int, name: str) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_STREAMS.index(name),)))
+
+
+def _draw(name: str, dist: Distribution, n: int, seed: int) -> tuple[np.ndarray, int]:
+    """n draws of ``dist`` for parameter ``name`` and the number redrawn into the domain."""
+    rng = _stream(seed, name)
+    dom = PARAMETER_DOMAINS[name]
+    x = dist._uniforms_to_values(rng.random(n))
+    redrawn = 0
+    if isinstance(dist, Normal) and dist.sd > 0:
+        outside = (x < dom.low) | (x > dom.high)
+        outside |= (x == dom.low) & dom.low_open
+        outside |= (x == dom.high) & dom.high_open
+        redrawn = int(np.count_nonzero(outside))
+        if redrawn:
+            in_domain = TruncatedNormal(dist.mean, dist.sd, dom.low, dom.high)
+            x[outside] = in_domain._uniforms_to_values(rng.random(redrawn))
+    return _interior(x, dom), redrawn
+
+
+class SpeedRange(NamedTuple):
+    """Monte Carlo range of the vehicle speed for a measured throw, [m/s].
+
+    ``low`` and ``high`` are the speeds at the smallest and largest requested percentile,
+    ``median`` the 50th percentile; ``speeds[i]`` is the speed at ``percentiles[i]``
+    (numpy's default linear interpolation between order statistics).
+    """
+
+    low: float
+    median: float
+    high: float
+    percentiles: tuple[float, ...]
+    speeds: np.ndarray
+    deterministic: float
+    """Speed at the nominal values of every parameter (means, midpoints), [m/s]."""
+    mean: float
+    sd: float
+    n: int
+    seed: int
+    """The seed used: pass it again to reproduce the sample exactly."""
+    truncated: Mapping[str, int]
+    """Samples redrawn into the domain, per automatically truncated Normal parameter."""
+    spreads: Mapping[str, str]
+    """The distribution of each random parameter, as text (``"N(0.8, 0.2)"``)."""
+    sample: np.ndarray | None
+    """The n sampled speeds [m/s], when asked for with ``sample=True``."""
+
+
+def _split(s_p, given: dict):
+    """(fixed values with nominal values in place of distributions, distributions by name)."""
+    spreads = {}
+    nominal = {}
+    for name, value in {"s_p": s_p, **given}.items():
+        if isinstance(value, str):
+            raise ValueError(
+                f"{name}: give a number or a distribution object, not text {value!r} "
+                "(parse_distribution reads text)"
+            )
+        if _is_distribution(value):
+            if name == "g":
+                raise ValueError("g is a constant of the model and cannot be given a spread")
+            _check_distribution(name, value)
+            spreads[name] = value
+            nominal[name] = value.nominal
+        else:
+            nominal[name] = value
+    return nominal, spreads
+
+
+def _solve_in_chunks(s_p, collision: str, params: dict, n: int) -> np.ndarray:
+    out = np.empty(n)
+    for start in range(0, n, _CHUNK):
+        stop = min(start + _CHUNK, n)
+        chunk = {
+            k: (v[start:stop] if isinstance(v, np.ndarray) and v.ndim == 1 else v)
+            for k, v in params.items()
+        }
+        s = s_p[start:stop] if isinstance(s_p, np.ndarray) else s_p
+        out[start:stop] = vehicle_speed(s, collision=collision, errors="raise", **chunk)
+    return out
+
+
+def _check_percentiles(percentiles) -> tuple[float, ...]:
+    try:
+        qs = tuple(float(q) for q in percentiles)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"percentiles must be a sequence of numbers (got {percentiles!r})"
+        ) from None
+    if not qs or not all(0 <= q <= 100 for q in qs):
+        raise ValueError(f"percentiles must be numbers in [0, 100] (got {percentiles!r})")
+    return qs
+
+
+def _check_n(n) -> int:
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise ValueError(f"n (the number of samples) must be an integer >= 1 (got {n!r})")
+    return int(n)
+
+
+def _check_seed(seed) -> int:
+    if seed is None:
+        return int(np.random.SeedSequence().entropy % 2**63)
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0 or None (got {seed!r})")
+    return int(seed)
+
+
+def speed_range(
+    s_p,
+    *,
+    collision: str = "wrap",
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+    n: int = 100_000,
+    seed: int | None = None,
+    percentiles: Sequence[float] = (5.0, 50.0, 95.0),
+    sample: bool = False,
+) -> SpeedRange:
+    """Monte Carlo range of the vehicle impact speed for a measured throw distance.
+
+    Each argument is fixed (a number; ``None`` takes the ``collision`` preset, as in
+    :func:`pedthrow.vehicle_speed`) or a :class:`Normal`, :class:`TruncatedNormal` or
+    :class:`Uniform` in the core's units (m, kg, deg). Every draw is solved with the exact
+    inverse of Eqs 1-10 (:func:`pedthrow.vehicle_speed`). See the module notes for spreads
+    that reach outside a parameter's domain.
+
+    Parameters
+    ----------
+    s_p : float or distribution
+        Measured throw distance, [m].
+    collision, theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L, g
+        As for :func:`pedthrow.vehicle_speed`. ``mu=None`` follows ``f_p`` draw by draw;
+        ``x_L`` may be the bilinear model (fixed) or a constant or distribution, [m].
+    n : int
+        Number of samples. The percentiles' sampling error falls as 1/sqrt(n); 10^5 gives
+        the 5th/95th percentiles to about 0.1 % of the speed for the Fig 6 spreads.
+    seed : int or None
+        Seed of the random streams; the same seed gives the same sample. ``None`` draws a
+        fresh seed, reported in the result.
+    percentiles : sequence of float
+        Percentiles to report, in [0, 100]. Default 5, 50, 95.
+    sample : bool
+        Return the n sampled speeds too.
+
+    Returns
+    -------
+    SpeedRange
+        Speeds in m/s.
+
+    Examples
+    --------
+    The paper's Fig 6 spreads for an adult wrap throw of 18.78 m:
+
+    >>> r = speed_range(18.78, **FIG6_SPREADS, n=20_000, seed=1)
+    >>> [round(v * 3.6, 1) for v in (r.low, r.median, r.high)]
+    [46.8, 58.4, 67.0]
+    >>> round(r.deterministic * 3.6, 1), r.n
+    (58.4, 20000)
+    """
+    n = _check_n(n)
+    seed = _check_seed(seed)
+    qs = _check_percentiles(percentiles)
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    nominal, spreads = _split(s_p, given)
+    nominal_s_p = nominal.pop("s_p")
+    deterministic = vehicle_speed(nominal_s_p, collision=collision, **nominal)
+
+    drawn = {}
+    truncated = {}
+    for name in _STREAMS:
+        if name in spreads:
+            drawn[name], redrawn = _draw(name, spreads[name], n, seed)
+            if redrawn:
+                truncated[name] = redrawn
+    params = {name: drawn.get(name, nominal[name]) for name in given}
+    s_draw = drawn.get("s_p", nominal_s_p)
+    try:
+        speeds = _solve_in_chunks(s_draw, collision, params, n)
+    except ValueError as exc:
+        raise ValueError(
+            f"the Monte Carlo sample leaves the model's domain: {exc}; narrow or truncate "
+            "the spreads"
+        ) from None
+    at = np.percentile(speeds, qs)
+    median = float(np.median(speeds))
+    return SpeedRange(
+        low=float(at[int(np.argmin(qs))]),
+        median=median,
+        high=float(at[int(np.argmax(qs))]),
+        percentiles=qs,
+        speeds=at,
+        deterministic=float(deterministic),
+        mean=float(np.mean(speeds)),
+        sd=float(np.std(speeds, ddof=1)) if n > 1 else 0.0,
+        n=n,
+        seed=seed,
+        truncated=MappingProxyType(truncated),
+        spreads=MappingProxyType({k: str(v) for k, v in spreads.items()}),
+        sample=speeds if sample else None,
+    )
+
+
+class SensitivityRow(NamedTuple):
+    """Sensitivity of the reconstructed speed to one parameter (speeds in m/s)."""
+
+    parameter: str
+    value: float
+    """The case's value of the parameter (in its core unit: m, kg, deg or -)."""
+    derivative: float
+    """d v_c0 / d parameter at the case's values, [m/s per unit of the parameter]."""
+    elasticity: float
+    """(value / v_c0) d v_c0 / d parameter: % change of speed per % change of parameter."""
+    low: float
+    high: float
+    """The parameter's low and high value (its distribution's quantiles at ``levels``;
+    NaN for a fixed parameter)."""
+    speed_low: float
+    speed_high: float
+    """Speed with the parameter at ``low`` / ``high`` and every other at its case value."""
+
+
+class Sensitivity(NamedTuple):
+    """Speed at the case's values and one :class:`SensitivityRow` per numeric parameter."""
+
+    speed: float
+    levels: tuple[float, float]
+    rows: tuple[SensitivityRow, ...]
+
+    def row(self, parameter: str) -> SensitivityRow:
+        """The row of ``parameter``."""
+        for r in self.rows:
+            if r.parameter == parameter:
+                return r
+        raise KeyError(parameter)
+
+
+_SENSITIVITY_ORDER = ("s_p", "theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "m_p", "x_L")
+_STEP = 6e-6  # ~ cube root of machine epsilon: balances truncation and rounding error
+
+
+def sensitivity(
+    s_p,
+    *,
+    collision: str = "wrap",
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+    levels: tuple[float, float] = (5.0, 95.0),
+) -> Sensitivity:
+    """Sensitivity of the reconstructed vehicle speed to each parameter at the case's values.
+
+    Arguments are those of :func:`speed_range` (numbers or distributions); a distribution's
+    case value is its mean (Normal, TruncatedNormal) or midpoint (Uniform).
+
+    * ``derivative``: d v_c0/d p by a central difference of the exact inverse
+      (:func:`pedthrow.vehicle_speed`) with step 6e-6 max(|p|, 1) (one-sided at a domain edge
+      such as h = 0). At a kink of the model (the ends of the bilinear x_L ramp of Fig 3, the
+      onset of sticking at ground impact) it is the mean of the two one-sided slopes.
+    * ``speed_low`` / ``speed_high``: the finite-difference range that some peer tools
+      report: the parameter at its low and high value, every other at its case value. The
+      low and high value of a distribution are its quantiles at ``levels`` (default the 5th
+      and 95th percentile, as in :func:`speed_range`; ``(0, 100)`` gives a Uniform's bounds).
+      Fixed parameters have NaN there. The one-at-a-time range ignores the combination of
+      spreads; :func:`speed_range` is the joint range.
+
+    ``mu=None`` follows ``f_p`` (Table 1), so the ``f_p`` row includes its effect through
+    mu; ``mu`` gets its own row only when given. The bilinear x_L has no row.
+
+    Examples
+    --------
+    >>> s = sensitivity(18.78, f_p=Uniform(0.7, 0.8), theta=Normal(5.9, 1.0))
+    >>> r = s.row("s_p")
+    >>> round(r.derivative, 3)          # m/s per m of throw
+    0.448
+    >>> r = s.row("f_p")
+    >>> round(r.speed_low * 3.6, 1), round(r.speed_high * 3.6, 1)
+    (54.6, 57.2)
+    """
+    lv = _check_percentiles(levels)
+    if len(lv) != 2 or not lv[0] < lv[1]:
+        raise ValueError(f"levels must be two percentiles, low < high (got {levels!r})")
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    nominal, spreads = _split(s_p, given)
+    case = resolve_parameters(collision, **{k: nominal[k] for k in given})
+    tie_mu = mu is None  # mu follows f_p
+    case_s_p = nominal["s_p"]
+
+    def speed_with(name: str, value) -> np.ndarray:
+        p = dict(case)
+        s = case_s_p
+        if name == "s_p":
+            s = value
+        else:
+            p[name] = value
+            if name == "f_p" and tie_mu:
+                p["mu"] = value
+        return vehicle_speed(s, collision=collision, **p)
+
+    v0 = float(vehicle_speed(case_s_p, collision=collision, **case))
+    rows = []
+    for name in _SENSITIVITY_ORDER:
+        if name == "mu" and tie_mu:
+            continue
+        x = case_s_p if name == "s_p" else case[name]
+        if isinstance(x, BilinearXL):
+            continue
+        x = float(x)
+        dom = PARAMETER_DOMAINS[name]
+        step = _STEP * max(abs(x), 1.0)
+        down_ok = x - step > dom.low or (x - step == dom.low and not dom.low_open)
+        if down_ok:
+            v_minus, v_plus = speed_with(name, np.array([x - step, x + step]))
+            derivative = float((v_plus - v_minus) / (2 * step))
+        else:
+            v_plus = speed_with(name, x + step)
+            derivative = float((v_plus - v0) / step)
+        elasticity = derivative * x / v0 if v0 > 0 else math.nan
+        if name in spreads:
+            low, high = (float(q) for q in _as_sampled(name, spreads[name]).ppf(
+                np.array(lv) / 100.0))
+            if not (math.isfinite(low) and math.isfinite(high)):
+                raise ValueError(
+                    f"{name} ~ {spreads[name]} has no finite quantile at levels {lv}: use "
+                    "levels inside (0, 100) for an unbounded distribution"
+                )
+            low, high = (float(_interior(np.array(q), dom)) for q in (low, high))
+            speed_low, speed_high = (float(v) for v in speed_with(name, np.array([low, high])))
+        else:
+            low = high = speed_low = speed_high = math.nan
+        rows.append(
+            SensitivityRow(name, x, derivative, elasticity, low, high, speed_low, speed_high)
+        )
+    return Sensitivity(v0, (lv[0], lv[1]), tuple(rows))
