@@ -1,48 +1,11 @@
-"""``python -m pedthrow``: a worked reconstruction, printed.
+"""``python -m pedthrow``: the calculator's command line (``pedthrow_calc.cli``).
 
-(The standalone calculator's command line replaces this entry point once it exists.)
+With no arguments it prints a worked reconstruction; ``python -m pedthrow --help`` for more.
 """
-
-from __future__ import annotations
 
 import sys
 
-
-def worked_example() -> str:
-    import pedthrow as pt
-
-    s_p = 18.78
-    lines = [
-        "pedthrow: Brach & Han (SAE 2001-01-0898) throw model",
-        f"Adult wrap collision, measured throw s_p = {s_p} m, flat road, paper defaults",
-    ]
-    v = pt.vehicle_speed(s_p)
-    c = pt.throw_components(v)
-    lines += [
-        f"  vehicle speed (exact inverse of Eqs 1-10)  {v:7.3f} m/s = {v * 3.6:6.1f} km/h",
-        f"  launch speed v_p0 (Eqs 2-3)                {float(c.v_p0):7.3f} m/s",
-        f"  x_L (Fig 3, bilinear)                      {float(c.x_L):7.3f} m",
-        f"  flight time t_R / range R (Eqs 4-5)        {float(c.t_R):7.3f} s / {float(c.R):.3f} m",
-        f"  slide s (Eqs 8-10)                         {float(c.s):7.3f} m",
-        f"  f_eq (Eq 13)                               {pt.feq(v, s_p):7.3f}",
-    ]
-    for key, label in (("evans-smith", "Evans & Smith"), ("happer", "Happer et al.")):
-        vi = pt.index_speed(s_p, coefficients=key)
-        lines.append(
-            f"  index speed, {label:<14} (Eq 12)      {vi:7.3f} m/s = {vi * 3.6:6.1f} km/h"
-        )
-    lo = pt.searle_min_speed(s_p, h=1.0, mu=0.74)
-    hi = pt.searle_max_speed(s_p, h=1.0, mu=0.74)
-    lines.append(
-        f"  Searle launch speed min / max              {lo * 3.6:6.1f} / {hi * 3.6:.1f} km/h"
-    )
-    return "\n".join(lines)
-
-
-def main(argv: list[str] | None = None) -> int:
-    print(worked_example())
-    return 0
-
+from pedthrow_calc.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,676 @@
+"""The ``pedthrow`` command (also ``python -m pedthrow``): the throw model at the command line.
+
+Every number comes from the core; this module parses, converts units (see
+:mod:`pedthrow_calc.calc`) and prints. Bad input exits with status 2 and one line on stderr
+naming the parameter and its valid range; ``--json`` prints the same results for scripts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .calc import (
+    COMPONENT_ROWS,
+    LENGTH_UNIT_NAMES,
+    MODEL_PARAMETERS,
+    SPEED_UNIT_NAMES,
+    InputError,
+    Units,
+    compute_feq,
+    compute_hill_fp,
+    compute_rest_gap,
+    compute_speed,
+    compute_throw,
+    speed_throw_table,
+)
+
+__all__ = ["main", "build_parser"]
+
+PROG = "pedthrow"
+
+DESCRIPTION = """\
+Vehicle impact speed from a pedestrian's throw distance, and the reverse, with the throw
+model of Brach & Han, "Throw Model for Frontal Pedestrian Collisions" (SAE 2001-01-0898).
+
+Start with:   pedthrow speed 18.78            (impact speed for an 18.78 m throw)
+Then:         pedthrow speed --help           (every model parameter, units, presets)
+"""
+
+EPILOG = """\
+examples:
+  pedthrow speed 18.78                          adult wrap collision, paper defaults, m/s and m
+  pedthrow speed 61.6 --units mph               throw in ft, speed in mph
+  pedthrow speed 7 --collision forward --units km/h
+  pedthrow throw 50 --units km/h                throw distance at 50 km/h
+  pedthrow feq 50 18.78 --units km/h            Eq 13 drag index
+  pedthrow hill-fp 8 4                          Hill's sliding test, Eq 21
+  pedthrow rest-gap 50 --units km/h             vehicle and pedestrian rest positions, Eq 11
+  pedthrow table --units km/h > table.csv       speed-throw table as CSV
+  pedthrow workbooks out/                       write the template workbooks
+  pedthrow window                               the desktop window
+
+With no arguments it prints a worked reconstruction. Add --json to any command for a
+machine-readable result. Bad input: exit status 2 and one line on stderr.
+"""
+
+UNITS_HELP = (
+    "unit system, by its speed unit: m/s (with m, kg), km/h (m, kg) or mph (ft, lb); "
+    "default m/s. Angles are always in degrees, g in m/s^2."
+)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with every error as one line on stderr and exit status 2."""
+
+    def error(self, message: str):  # noqa: D102 - argparse's signature
+        message = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _units_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("units")
+    group.add_argument("--units", choices=SPEED_UNIT_NAMES, default="m/s", help=UNITS_HELP)
+    group.add_argument(
+        "--length-units",
+        choices=LENGTH_UNIT_NAMES,
+        default=None,
+        help="override the system's length unit, e.g. --units mph --length-units m",
+    )
+
+
+def _model_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group(
+        "model parameters (Table 1; a parameter not given takes the --collision preset's "
+        "value; lengths in the length unit, masses in the mass unit)"
+    )
+    group.add_argument(
+        "--collision",
+        choices=("wrap", "forward"),
+        default="wrap",
+        help="preset: 'wrap' (adult wrap: theta 5.9 deg, h 1.0 m, m_p 65 kg, x_L Fig 3) or "
+        "'forward' (child forward projection: theta 0, h 0.4 m, m_p 30 kg, x_L 0); "
+        "default wrap",
+    )
+    helps = {
+        "theta": "launch angle above the road, deg, -90 < theta < 90",
+        "phi": "road grade, deg, positive uphill, -90 < phi < 90 (f_p must exceed tan|phi|)",
+        "h": "centre-of-gravity height at launch, normal to the road, >= 0",
+        "f_p": "pedestrian-ground drag factor, > 0 (Table 1: 0.7-0.8; preset 0.74)",
+        "mu": "ground-impact impulse ratio, >= 0 (default: = f_p)",
+        "alpha": "pedestrian launch speed / vehicle speed at launch, > 0 (preset 1)",
+        "m_c": "vehicle mass, > 0 (preset 1125 kg)",
+        "m_p": "pedestrian mass, > 0",
+        "x_L": "constant travel between primary and secondary impact, >= 0 "
+        "(wrap preset: the speed-dependent Fig 3 model)",
+        "g": "acceleration of gravity, m/s^2, > 0 (default 9.81)",
+    }
+    for spec in MODEL_PARAMETERS:
+        names = [spec.option]
+        underscored = "--" + spec.name
+        if underscored != spec.option:
+            names.append(underscored)
+        group.add_argument(*names, dest=spec.name, metavar=spec.name.upper(),
+                           default=None, help=helps[spec.name])
+    group.add_argument(
+        "--x-L-bilinear",
+        "--x_L-bilinear",
+        dest="x_L_bilinear",
+        nargs=4,
+        metavar=("X1", "X2", "V1", "V2"),
+        default=None,
+        help="speed-dependent x_L (Fig 3): X1 up to V1, linear to X2 at V2, X2 above; "
+        "lengths and speeds in the chosen units (paper: 0.5 m 1.5 m 5 m/s 20 m/s)",
+    )
+
+
+def _json_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def build_parser() -> Parser:
+    parser = Parser(
+        prog=PROG,
+        description=DESCRIPTION,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        allow_abbrev=False,
+    )
+    from pedthrow import __version__
+
+    parser.add_argument("--version", action="version", version=f"pedthrow {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+
+    def command(name, help_, description, examples):
+        p = sub.add_parser(
+            name,
+            help=help_,
+            description=description,
+            epilog="examples:\n" + "\n".join(f"  {e}" for e in examples),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+            allow_abbrev=False,
+        )
+        return p
+
+    p = command(
+        "speed",
+        "impact speed from a throw distance, with Eq 12 indices and Searle's bounds",
+        "Vehicle impact speed v_c0 from the measured throw distance s_p (first contact to "
+        "the pedestrian's rest): the exact inverse of the model, Eqs 1-10. Beside it: the "
+        "empirical index speeds of Eq 12 (Evans & Smith; Happer et al.), Searle's minimum "
+        "and maximum launch speeds, f_eq (Eq 13) and the model's intermediate quantities.",
+        [
+            "pedthrow speed 18.78",
+            "pedthrow speed 18.78 --units km/h --phi -5          5 deg downhill",
+            "pedthrow speed 61.6 --units mph                     61.6 ft, answer in mph",
+            "pedthrow speed 7 --collision forward --f-p 0.8 --json",
+            "pedthrow speed 18.78 --png case.png                 with the throw-speed figure",
+        ],
+    )
+    p.add_argument("throw", metavar="THROW", help="throw distance s_p, in the length unit")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.add_argument("--png", metavar="FILE", help="also write the throw-speed figure as PNG")
+    p.set_defaults(handler=_speed)
+
+    p = command(
+        "throw",
+        "throw distance from an impact speed, with flight time, range, slide, x_L",
+        "Throw distance s_p for a vehicle impact speed v_c0, Eqs 1-10, with the "
+        "intermediate quantities: launch speed, flight time t_R, range R, slide s, x_L and "
+        "whether the body sticks at ground impact; beside it the Eq 12 index throws.",
+        [
+            "pedthrow throw 15.45",
+            "pedthrow throw 50 --units km/h",
+            "pedthrow throw 30 --units mph --collision forward --json",
+        ],
+    )
+    p.add_argument("speed", metavar="SPEED", help="vehicle impact speed v_c0, >= 0")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.add_argument("--png", metavar="FILE", help="also write the throw-speed figure as PNG")
+    p.set_defaults(handler=_throw)
+
+    p = command(
+        "feq",
+        "throw-distance drag index f_eq = v^2 / (2 g s_p), Eq 13",
+        "The throw-distance drag index f_eq = v_c0^2 / (2 g s_p) of Eq 13.",
+        ["pedthrow feq 13.89 18.78", "pedthrow feq 50 18.78 --units km/h"],
+    )
+    p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, >= 0")
+    p.add_argument("throw", metavar="THROW", help="throw distance, > 0")
+    _units_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_feq)
+
+    p = command(
+        "hill-fp",
+        "pedestrian drag factor from a sliding test (Hill), Eq 21 and Eq 19",
+        "Pedestrian-ground drag factor from a sliding test in which a body released at "
+        "RELEASE_SPEED (horizontally, from --height) slides SLIDE to rest: Eq 21, corrected "
+        "for the ground impact, beside Hill's uncorrected Eq 19.",
+        ["pedthrow hill-fp 8 4", "pedthrow hill-fp 18 13 --units mph --height 0.33"],
+    )
+    p.add_argument("release_speed", metavar="RELEASE_SPEED", help="release speed, >= 0")
+    p.add_argument("slide", metavar="SLIDE", help="slide from first ground contact, > 0")
+    p.add_argument("--height", default=None,
+                   help="release height of the centre of gravity, >= 0 (default 0.1 m)")
+    _units_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_hill_fp)
+
+    p = command(
+        "rest-gap",
+        "vehicle travel to rest and its distance to the pedestrian's rest, Eq 11",
+        "Vehicle travel from first contact to rest (s_0 + s_1 + s_2) and the separation "
+        "d = s_0 + s_1 + s_2 - s_p of Eq 11 (d > 0: the vehicle stops beyond the "
+        "pedestrian). s_p is the model's throw at SPEED unless --throw is given.",
+        [
+            "pedthrow rest-gap 15",
+            "pedthrow rest-gap 50 --units km/h --s-1 5 --a-2 0.7",
+            "pedthrow rest-gap 50 --units km/h --throw 15.4 --json",
+        ],
+    )
+    p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, > 0")
+    p.add_argument("--s-1", "--s_1", dest="s_1", default="0",
+                   help="travel at constant speed before braking, >= 0 (default 0)")
+    p.add_argument("--a-2", "--a_2", dest="a_2", default="0.5",
+                   help="braking deceleration in g, > 0 (default 0.5, Table 1)")
+    p.add_argument("--throw", default=None,
+                   help="measured throw distance s_p (default: the model's)")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_rest_gap)
+
+    p = command(
+        "table",
+        "a speed-throw table as CSV",
+        "A speed-throw table as CSV (comma-separated, header row, 4 decimals): throw "
+        "distance for speeds --from..--to (--by speed, default), or impact speed for throws "
+        "(--by throw), with t_R, R, s, x_L and whether the body sticks.",
+        [
+            "pedthrow table > table.csv                  0-30 m/s in steps of 1",
+            "pedthrow table --units km/h --from 20 --to 80 --step 10",
+            "pedthrow table --by throw --units mph --output throws.csv",
+        ],
+    )
+    p.add_argument("--by", choices=("speed", "throw"), default="speed",
+                   help="tabulate throw by speed (default) or speed by throw")
+    p.add_argument("--from", dest="start", default=None, help="first value of the table")
+    p.add_argument("--to", dest="stop", default=None, help="last value (inclusive)")
+    p.add_argument("--step", default=None, help="step between rows, > 0")
+    p.add_argument("--output", metavar="FILE", default=None,
+                   help="write to FILE instead of standard output")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_table)
+
+    p = command(
+        "workbooks",
+        "write the template workbooks (Excel) into a directory",
+        "Write the template workbooks into DIRECTORY (created if missing).",
+        ["pedthrow workbooks out/"],
+    )
+    p.add_argument("directory", metavar="DIRECTORY", help="where to write the workbooks")
+    _json_option(p)
+    p.set_defaults(handler=_workbooks)
+
+    p = command(
+        "window",
+        "open the desktop window (speed from throw, updated as you type)",
+        "Open the desktop calculator window: the same inputs and presets; the speed and "
+        "its comparison update as you type.",
+        ["pedthrow window", "pedthrow window --units km/h"],
+    )
+    p.add_argument("--units", choices=SPEED_UNIT_NAMES, default="km/h",
+                   help="initial unit system (default km/h)")
+    p.set_defaults(handler=_window)
+    return parser
+
+
+# ---------------------------------------------------------------------------- formatting
+
+_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 1, "kg": 0, "lb": 0, "deg": 1,
+             "s": 3, "": 3, "m/s^2": 2}
+
+
+def fmt(value, unit: str = "") -> str:
+    """A value for the text tables, with the number of decimals its unit deserves."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
+    return f"{text} {unit}" if unit else text
+
+
+def _units_of(args) -> Units:
+    return Units.from_names(args.units, args.length_units)
+
+
+def _given(args) -> dict:
+    return {spec.name: getattr(args, spec.name) for spec in MODEL_PARAMETERS}
+
+
+def _parameter_lines(case_params: dict, given: dict, units: Units, collision: str) -> list:
+    lines = [f"Model parameters ({collision} preset; * = given)"]
+    for spec in MODEL_PARAMETERS:
+        value = case_params[spec.name]
+        mark = "*" if given.get(spec.name) not in (None, "") else " "
+        if isinstance(value, dict):
+            text = (
+                f"{value['model']}: {fmt(value['x1'], units.length)} up to "
+                f"{fmt(value['v1'], units.speed)}, {fmt(value['x2'], units.length)} from "
+                f"{fmt(value['v2'], units.speed)}"
+            )
+        else:
+            text = fmt(value, units.of(spec.kind))
+        lines.append(f" {mark}{spec.name:<6} {spec.label:<30} {text}")
+    return lines
+
+
+def _comparison_lines(comparisons: list) -> list:
+    lines = []
+    for c in comparisons:
+        value = fmt(c["value"], c["unit"]) if c["value"] is not None else "n/a"
+        note = c["note"] if c["value"] is not None else c["reason"]
+        lines.append(f"  {c['label']:<32} {c['equation']:<12} {value:>12}   {note}")
+    return lines
+
+
+def _component_lines(components: dict, units: Units) -> list:
+    lines = []
+    for key, label, equation, kind in COMPONENT_ROWS:
+        lines.append(f"  {label:<32} {equation:<12} {fmt(components[key], units.of(kind)):>12}")
+    stuck = "yes (s = 0)" if components["stuck"] else "no"
+    lines.append(f"  {'stuck at ground impact':<32} {'Eq 9':<12} {stuck:>12}")
+    return lines
+
+
+def _other_speed_units(value_si: float, shown: str) -> str:
+    from pedthrow.units import from_si
+
+    others = [u for u in SPEED_UNIT_NAMES if u != shown]
+    return ", ".join(fmt(from_si(value_si, u), u) for u in others)
+
+
+def format_speed(case, given: dict) -> str:
+    u = case.units
+    lines = [
+        "Impact speed from throw distance: Brach & Han, SAE 2001-01-0898",
+        f"{_collision_name(case.collision)}, throw distance s_p = {fmt(case.throw, u.length)}",
+        "",
+        f"  {'IMPACT SPEED v_c0':<32} {'Eqs 1-10':<12} {fmt(case.speed, u.speed):>12}   "
+        f"({_other_speed_units(case.speed_si, u.speed)})",
+        "",
+        "Comparison, same throw",
+        *_comparison_lines(case.comparisons),
+        f"  {'Brach & Han launch speed v_p0':<32} {'Eq 2':<12} "
+        f"{fmt(case.components['v_p0'], u.speed):>12}   compare with Searle's",
+        f"  {'drag index f_eq':<32} {'Eq 13':<12} {fmt(case.f_eq):>12}",
+        "",
+        "Intermediate quantities at v_c0",
+        *_component_lines(case.components, u),
+        "",
+        *_parameter_lines(case.parameters, given, u, case.collision),
+    ]
+    if case.notes:
+        lines += ["", "Notes:", *(f"  - {n}" for n in case.notes)]
+    return "\n".join(lines)
+
+
+def format_throw(case, given: dict) -> str:
+    u = case.units
+    lines = [
+        "Throw distance from impact speed: Brach & Han, SAE 2001-01-0898",
+        f"{_collision_name(case.collision)}, impact speed v_c0 = {fmt(case.speed, u.speed)}",
+        "",
+        f"  {'THROW DISTANCE s_p':<32} {'Eqs 1-10':<12} {fmt(case.throw, u.length):>12}",
+        "",
+        "Intermediate quantities (s_p = x_L + R + s, Eq 1)",
+        *_component_lines(case.components, u),
+        "",
+        "Comparison, same speed",
+        *_comparison_lines(case.comparisons),
+        "",
+        *_parameter_lines(case.parameters, given, u, case.collision),
+    ]
+    if case.notes:
+        lines += ["", "Notes:", *(f"  - {n}" for n in case.notes)]
+    return "\n".join(lines)
+
+
+def _collision_name(collision: str) -> str:
+    return {"wrap": "Adult wrap collision", "forward": "Child forward projection"}[collision]
+
+
+def _print_json(data) -> None:
+    print(json.dumps(data, indent=2, allow_nan=False, default=_json_default))
+
+
+def _json_default(value):
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serializable: {type(value).__name__}")
+
+
+def _json_safe(data):
+    """NaN/inf are not JSON: they become null (a comparison's reason says why)."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    if isinstance(data, dict):
+        return {k: _json_safe(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [_json_safe(v) for v in data]
+    return data
+
+
+# ---------------------------------------------------------------------------- commands
+
+
+def _figure(args, case, kind: str) -> None:
+    if not args.png:
+        return
+    try:
+        from .figure import write_case_figure
+    except ImportError as exc:
+        raise InputError(
+            "--png", f"the figure needs matplotlib, which is not installed ({exc}); "
+            "pip install 'pedthrow[plot]'"
+        ) from None
+    write_case_figure(args.png, case, kind=kind, given=_given(args),
+                      bilinear=args.x_L_bilinear)
+
+
+def _speed(args) -> int:
+    units = _units_of(args)
+    given = _given(args)
+    case = compute_speed(args.throw, units=units, collision=args.collision, given=given,
+                         bilinear=args.x_L_bilinear)
+    _figure(args, case, "speed")
+    if args.json:
+        _print_json(_json_safe(case.as_dict()))
+    else:
+        print(format_speed(case, given))
+        if args.png:
+            print(f"\nfigure written to {args.png}")
+    return 0
+
+
+def _throw(args) -> int:
+    units = _units_of(args)
+    given = _given(args)
+    case = compute_throw(args.speed, units=units, collision=args.collision, given=given,
+                         bilinear=args.x_L_bilinear)
+    _figure(args, case, "throw")
+    if args.json:
+        _print_json(_json_safe(case.as_dict()))
+    else:
+        print(format_throw(case, given))
+        if args.png:
+            print(f"\nfigure written to {args.png}")
+    return 0
+
+
+def _feq(args) -> int:
+    units = _units_of(args)
+    result = compute_feq(args.speed, args.throw, units=units)
+    if args.json:
+        _print_json(result)
+    else:
+        print(
+            f"f_eq = v_c0^2 / (2 g s_p) (Eq 13) = {fmt(result['f_eq'])}   for v_c0 = "
+            f"{fmt(result['vehicle_speed'], units.speed)}, s_p = "
+            f"{fmt(result['throw_distance'], units.length)}"
+        )
+    return 0
+
+
+def _hill_fp(args) -> int:
+    units = _units_of(args)
+    r = compute_hill_fp(args.release_speed, args.slide, units=units, height=args.height)
+    if args.json:
+        _print_json(r)
+    else:
+        print(
+            "\n".join(
+                [
+                    "Pedestrian drag factor from a sliding test (Hill; Brach & Han Eqs 19-21)",
+                    f"  release speed {fmt(r['release_speed'], units.speed)}, slide "
+                    f"{fmt(r['slide'], units.length)}, release height "
+                    f"{fmt(r['height'], units.length)}",
+                    f"  {'f_p corrected for ground impact':<34} {'Eq 21':<8} {fmt(r['f_p'])}",
+                    f"  {'Hill drag, uncorrected':<34} {'Eq 19':<8} {fmt(r['hill_drag'])}",
+                ]
+            )
+        )
+    return 0
+
+
+def _rest_gap(args) -> int:
+    units = _units_of(args)
+    r = compute_rest_gap(
+        args.speed, units=units, s_1=args.s_1, a_2=args.a_2, throw=args.throw,
+        collision=args.collision, given=_given(args), bilinear=args.x_L_bilinear,
+    )
+    if args.json:
+        _print_json(r)
+        return 0
+    L = units.length
+    source = "given" if r["throw_distance_given"] else "model, Eqs 1-10"
+    rows = [
+        ("s_0 travel while the pedestrian covers x_L", r["s_0"], L),
+        ("s_1 travel at constant speed", r["s_1"], L),
+        (f"s_2 braking to rest at {fmt(r['a_2'])} g", r["s_2"], L),
+        (f"s_p throw distance ({source})", r["s_p"], L),
+        ("d = s_0 + s_1 + s_2 - s_p (Eq 11)", r["d"], L),
+        ("t_0 end of s_0", r["t_0"], "s"),
+        ("t_c1 braking starts", r["t_c1"], "s"),
+        ("t_c vehicle at rest", r["t_c"], "s"),
+    ]
+    lines = [
+        "Rest positions: Brach & Han, Eq 11",
+        f"{_collision_name(args.collision)}, impact speed v_c0 = "
+        f"{fmt(r['vehicle_speed'], units.speed)}",
+        "",
+        *(f"  {label:<46} {fmt(value, unit):>12}" for label, value, unit in rows),
+        "",
+        "  d > 0: the vehicle comes to rest beyond the pedestrian.",
+    ]
+    print("\n".join(lines))
+    return 0
+
+
+_TABLE_DEFAULTS = {
+    # (by, unit): (from, to, step)
+    ("speed", "m/s"): ("0", "30", "1"),
+    ("speed", "km/h"): ("0", "110", "5"),
+    ("speed", "mph"): ("0", "70", "5"),
+    ("throw", "m"): ("2", "40", "2"),
+    ("throw", "ft"): ("5", "130", "5"),
+}
+
+
+def _table(args) -> int:
+    units = _units_of(args)
+    unit = units.speed if args.by == "speed" else units.length
+    start, stop, step = _TABLE_DEFAULTS[(args.by, unit)]
+    header, rows = speed_throw_table(
+        units=units,
+        start=start if args.start is None else args.start,
+        stop=stop if args.stop is None else args.stop,
+        step=step if args.step is None else args.step,
+        by=args.by,
+        collision=args.collision,
+        given=_given(args),
+        bilinear=args.x_L_bilinear,
+    )
+    if args.json:
+        text = json.dumps(
+            _json_safe({"command": "table", "units": units.as_dict(),
+                        "collision": args.collision, "columns": header,
+                        "rows": [[float(x) for x in row] for row in rows]}),
+            indent=2,
+        ) + "\n"
+    else:
+        import csv
+        import io
+
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(header)
+        for row in rows:
+            writer.writerow([f"{x:.4f}" for x in row[:-1]] + [int(row[-1])])
+        text = buffer.getvalue()
+    if args.output:
+        Path(args.output).write_text(text, encoding="utf-8")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _workbooks(args) -> int:
+    try:
+        from pedthrow_workbooks import write_workbooks
+    except ImportError as exc:
+        raise InputError(
+            "workbooks", f"the template workbooks are not available in this installation "
+            f"(pedthrow_workbooks.write_workbooks: {exc})"
+        ) from None
+    directory = Path(args.directory)
+    if directory.exists() and not directory.is_dir():
+        raise InputError("DIRECTORY", f"must be a directory (got a file: {str(directory)!r})")
+    directory.mkdir(parents=True, exist_ok=True)
+    written = write_workbooks(directory)
+    files = [str(p) for p in written] if written is not None else []
+    if args.json:
+        _print_json({"command": "workbooks", "directory": str(directory), "files": files})
+    else:
+        for name in files:
+            print(name)
+        if not files:
+            print(f"workbooks written to {directory}")
+    return 0
+
+
+def _window(args) -> int:
+    from .gui import run
+
+    return run(units=args.units)
+
+
+# ---------------------------------------------------------------------------- entry point
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 ok, 2 bad input)."""
+    if argv is None:
+        argv = sys.argv[1:]
+    if not argv:
+        if getattr(sys, "frozen", False) and sys.platform == "win32":
+            # Double-clicked pedthrow.exe: the investigator wants the window.
+            from .gui import run
+
+            return run()
+        from .example import worked_example
+
+        print(worked_example())
+        return 0
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.error("a COMMAND is required: speed, throw, feq, hill-fp, rest-gap, table, "
+                     "workbooks or window")
+    prog = f"{PROG} {args.command}"
+    try:
+        return args.handler(args)
+    except InputError as exc:
+        _fail(prog, f"{exc.parameter}: {exc.message}")
+    except ValueError as exc:  # the core's domain checks, not translated above
+        _fail(prog, str(exc))
+    except BrokenPipeError:
+        # The reader (e.g. ``| head``) has gone: not an error of the input.
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        _fail(prog, f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "))
+    return 2
+
+
+def _fail(prog: str, message: str) -> None:
+    message = " ".join(str(message).split())
+    sys.stderr.write(f"{prog}: error: {message}\n")
+    sys.stderr.flush()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
