@@ -1,0 +1,246 @@
+"""The generic UDF engine: Excel arguments -> one core call per parameter set -> Excel values.
+
+A UDF is a :class:`Udf`: its Excel arguments (:class:`Param`), the core function it calls
+and what it returns. :meth:`Udf.evaluate` reads and broadcasts the arguments
+(:mod:`pedthrow_xl._cells`), converts them to SI through :mod:`pedthrow.units`, calls the
+core with ``errors="report"`` once for every distinct combination of text arguments and
+empty cells (once in the common case: a column of measurements with parameters in single
+cells), and converts the result back. Out-of-domain cells become ``#NUM!``, wrong types
+``#VALUE!``, cells beyond a shorter range ``#N/A``; every error keeps its reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from pedthrow.units import UNIT_SYSTEMS, from_si, to_si
+
+from ._cells import Cells, ExcelError, broadcast, num_error, read_argument, value_error
+
+__all__ = ["Param", "Udf", "Result", "UNIT_CHOICES"]
+
+UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
+"""Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
+
+_DEFAULT_UNITS = "m/s"
+
+
+@dataclass(frozen=True)
+class Param:
+    """One Excel argument of a UDF.
+
+    ``core`` is the keyword of the core function it feeds (None for ``units``), ``unit`` its
+    kind (``"speed"``, ``"length"``, ``"mass"`` or None for angles and ratios), ``choices``
+    the accepted spellings of a text argument, ``default`` an SI value for an empty cell
+    where the core function has no default of its own.
+    """
+
+    name: str
+    doc: str
+    core: str | None
+    unit: str | None = None
+    required: bool = False
+    choices: Mapping[str, str] | None = None
+    default: float | None = None
+
+
+@dataclass
+class Result:
+    """Evaluated cells: ``values[i, j]`` output j of cell i (SI converted to the cell's
+    units), ``errors[i]`` None or the cell's :class:`ExcelError`; ``shape`` None for a
+    single cell."""
+
+    shape: tuple[int, int] | None
+    values: np.ndarray
+    errors: np.ndarray
+
+
+@dataclass(frozen=True)
+class Udf:
+    """A UDF: its arguments, the core function and the kinds of its outputs.
+
+    ``pick`` takes the core's value (before unit conversion) to a tuple of outputs, one per
+    entry of ``outputs`` (``"speed"``, ``"length"``, ``"time"``, ``"none"``, ``"bool"``,
+    ``"recon_a"`` for Eq 18's A in speed/sqrt(length)).
+    """
+
+    name: str
+    params: tuple[Param, ...]
+    core: Callable
+    outputs: tuple[str, ...]
+    pick: Callable = staticmethod(lambda value: (value,))
+    excel_name_of: dict = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        names = {p.core: p.name for p in self.params if p.core}
+        object.__setattr__(self, "excel_name_of", names)
+
+    # -- evaluation --------------------------------------------------------------------
+    def evaluate(self, args) -> Result:
+        cells = [read_argument(a, p.name, p.choices) for a, p in zip(args, self.params,
+                                                                      strict=True)]
+        shape, cells = broadcast(cells)
+        n = 1 if shape is None else shape[0] * shape[1]
+        flat = [_flatten(c, n) for c in cells]
+        errors = np.full(n, None, dtype=object)
+        for p, c in zip(self.params, flat, strict=True):
+            _merge_errors(errors, c.error)
+            if p.required and c.empty is not False:
+                missing = value_error(f"{p.name}: the cell is empty (a number is required)")
+                where = np.broadcast_to(np.asarray(c.empty), (n,)) & _usable(errors)
+                errors[where] = missing
+        values = np.full((n, len(self.outputs)), np.nan)
+        usable = _usable(errors)
+        if usable.any():
+            codes = self._group_codes(flat, n)
+            if codes is None:
+                self._run(flat, values, errors, np.flatnonzero(usable) if not usable.all()
+                          else slice(None), n)
+            else:
+                for code in np.unique(codes[usable]):
+                    self._run(flat, values, errors, np.flatnonzero(usable & (codes == code)), n)
+        return Result(shape, values, errors)
+
+    def _group_codes(self, flat: list[Cells], n: int):
+        """An integer per cell that differs wherever the core call must differ (another text
+        value, or an empty cell where another cell of the range has a number); None when
+        every cell can go to one call."""
+        codes = None
+        for p, c in zip(self.params, flat, strict=True):
+            if c.single:
+                continue
+            if p.choices is not None:
+                _, component = np.unique(c.value.astype(str), return_inverse=True)
+            elif c.empty is not False:
+                component = c.empty.astype(np.int64)
+            else:
+                continue
+            width = int(component.max()) + 1
+            codes = component if codes is None else codes * width + component
+        return codes
+
+    def _run(self, flat, values, errors, index, n):
+        first = 0 if isinstance(index, slice) else index[0]
+        units = _DEFAULT_UNITS
+        for p, c in zip(self.params, flat, strict=True):
+            if p.core is None:  # the units argument: one text per core call
+                units = (c.value if c.single else c.value[first]) or _DEFAULT_UNITS
+        system = UNIT_SYSTEMS[units]
+        kwargs = {}
+        for p, c in zip(self.params, flat, strict=True):
+            empty = c.empty if isinstance(c.empty, bool) else bool(c.empty[first])
+            if p.core is None or (empty and p.default is None):
+                continue  # an empty cell: the core's own default
+            if empty:
+                kwargs[p.core] = p.default
+            elif p.choices is not None:
+                kwargs[p.core] = c.value if c.single else c.value[first]
+            else:
+                number = c.value if c.single else c.value[index]
+                kwargs[p.core] = number if p.unit is None else to_si(number, system[p.unit])
+        try:
+            with np.errstate(all="ignore"):
+                value, reason = self.core(**kwargs, errors="report")
+        except ValueError as exc:
+            cells = range(n)[index] if isinstance(index, slice) else index
+            if len(cells) > 1:  # a whole-call refusal: find the cells it belongs to
+                for i in cells:
+                    self._run(flat, values, errors, np.array([i]), n)
+                return
+            errors[cells[0]] = num_error(self._explain(str(exc), units))
+            return
+        size = n if isinstance(index, slice) else len(index)
+        for j, (kind, column) in enumerate(zip(self.outputs, self.pick(value), strict=True)):
+            converted = _from_si(np.asarray(column, dtype=float), kind, system)
+            values[index, j] = np.broadcast_to(converted, (size,))
+        reason = np.broadcast_to(np.asarray(reason, dtype=str), (size,))
+        bad = reason != ""
+        finite = np.isfinite(values[index]).all(axis=1)
+        if bad.any() or not finite.all():
+            positions = np.arange(n)[index]
+            for i, why in zip(positions[bad], reason[bad], strict=True):
+                errors[i] = num_error(self._explain(why, units))
+            for i in positions[~finite & ~bad]:
+                errors[i] = num_error(
+                    "the result is beyond the range of floating-point numbers (input too large)"
+                )
+
+    def _explain(self, reason: str, units: str) -> str:
+        """The core's reason with the Excel argument name in front of the core's symbol."""
+        symbol, _, rest = reason.partition(" ")
+        excel = self.excel_name_of.get(symbol)
+        if excel is not None and excel != symbol:
+            reason = f"{excel} ({symbol}) {rest}"
+        if units != _DEFAULT_UNITS:
+            reason += " [the model's limits are stated in m/s, m, kg]"
+        return reason
+
+    # -- presentation ------------------------------------------------------------------
+    def to_excel(self, result: Result):
+        """Float / 2-D list of floats, booleans and Excel errors, as Excel receives it."""
+        return self._present(result, self._cell_values)
+
+    def to_reasons(self, result: Result):
+        """The same layout with ``""`` for a computed cell and the reason of an error."""
+        return self._present(result, lambda r: np.array(
+            [[("" if e is None else e.reason)] for e in r.errors], dtype=object))
+
+    def _cell_values(self, result: Result) -> np.ndarray:
+        if all(e is None for e in result.errors) and "bool" not in self.outputs:
+            return result.values
+        cells = result.values.astype(object)
+        for j, kind in enumerate(self.outputs):
+            if kind == "bool":
+                cells[:, j] = [bool(x) for x in result.values[:, j]]
+        for i, e in enumerate(result.errors):
+            if e is not None:
+                cells[i, :] = e
+        return cells
+
+    def _present(self, result: Result, cells_of: Callable):
+        cells = cells_of(result)
+        if result.shape is None:
+            if cells.shape[1] == 1:
+                cell = cells[0, 0]
+                return float(cell) if isinstance(cell, (float, np.floating)) else cell
+            return cells.tolist()
+        if cells.shape[1] == 1:
+            return cells.reshape(result.shape).tolist()
+        return cells.tolist()  # one row per input cell, row-major
+
+
+def _flatten(c: Cells, n: int) -> Cells:
+    if c.single:
+        return c
+    value = c.value.reshape(n)
+    empty = c.empty if c.empty is False else np.asarray(c.empty).reshape(n)
+    error = None if c.error is None else np.asarray(c.error).reshape(n)
+    return Cells((n, 1), value, empty, error)
+
+
+def _usable(errors: np.ndarray) -> np.ndarray:
+    return np.fromiter((e is None for e in errors), dtype=bool, count=len(errors))
+
+
+def _merge_errors(errors: np.ndarray, new) -> None:
+    """Keep the first error of a cell (arguments in order), as Excel reports the first."""
+    if new is None:
+        return
+    if isinstance(new, ExcelError):
+        errors[_usable(errors)] = new
+        return
+    for i, e in enumerate(new):
+        if e is not None and errors[i] is None:
+            errors[i] = e
+
+
+def _from_si(column: np.ndarray, kind: str, system: Mapping[str, str]) -> np.ndarray:
+    if kind in ("speed", "length", "mass"):
+        return np.asarray(from_si(column, system[kind]))
+    if kind == "recon_a":  # v = A sqrt(s): A in speed per sqrt(length)
+        return np.asarray(from_si(column * math.sqrt(to_si(1.0, system["length"])),
+                                  system["speed"]))
+    return column
