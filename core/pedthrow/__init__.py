@@ -21,6 +21,23 @@ Modules, one per part of the paper:
 """
 
 from ._validation import Report
+from .fitting import (
+    DEFAULT_FIT_BOUNDS,
+    DEFAULT_FITTED,
+    PHYSICAL_DRAG_FACTOR,
+    DragFactorCheck,
+    FeqFit,
+    ReconstructionFit,
+    ResidualStatistics,
+    TestDataFit,
+    ThrowFit,
+    fit_feq,
+    fit_reconstruction,
+    fit_test_data,
+    fit_throw_model,
+    implied_drag_factor,
+    residual_statistics,
+)
 from .friction import hill_drag, hill_fp, slide_distance
 from .index import (
     INDEX_COEFFICIENTS,
@@ -102,6 +119,22 @@ __all__ = [
     "vehicle_motion",
     "vehicle_speed",
     "__version__",
+    # fitting.py: Eqs 22-24, residual statistics
+    "DEFAULT_FIT_BOUNDS",
+    "DEFAULT_FITTED",
+    "PHYSICAL_DRAG_FACTOR",
+    "DragFactorCheck",
+    "FeqFit",
+    "ReconstructionFit",
+    "ResidualStatistics",
+    "TestDataFit",
+    "ThrowFit",
+    "fit_feq",
+    "fit_reconstruction",
+    "fit_test_data",
+    "fit_throw_model",
+    "implied_drag_factor",
+    "residual_statistics",
     # uncertainty.py: speed ranges and sensitivity
     "FIG6_SPREADS",
     "SPREAD_PRESETS",

@@ -1,0 +1,784 @@
+"""Fitting the throw model to (speed, throw) test data: Eqs 22-24 and the residuals of Figs 5-6.
+
+Three fits, as the paper made them for Tables 2 and 3:
+
+* :func:`fit_throw_model` -- least squares of the forward model (Eqs 1-10) in throw distance,
+  Eq 22:
+
+  .. math:: Q(u, v) = \\sum_n [s_{pm}(u, v) - s_{pe}]^2                       \\quad (22)
+
+  with (u, v) = (f_p, theta) for wrap collisions (alpha fixed) and (f_p, alpha) for forward
+  projection (theta fixed), f_p bounded to 0.7-0.8 by default because Q forms a trough
+  along which theta (or alpha) compensates f_p. Bounded least squares
+  (:func:`scipy.optimize.least_squares`, ``trf``) started from the best points of a grid scan
+  of the bounded box, so the trough's minimum is found from any data. mu follows f_p
+  (the paper's mu = f_p) unless given.
+* :func:`fit_reconstruction` -- the unconstrained fit of Eq 17 in speed, Eq 23:
+
+  .. math:: Q(A, B) = \\sum_n [A\\sqrt{s_{pe} - B} - v_{c0e}]^2              \\quad (23)
+
+  and Eq 24's check, f_p = (B - x_L)/h, of the drag factor that a fitted B implies.
+* :func:`fit_feq` -- f_eq of Eq 13 by least squares of the *throw-distance* deviations from
+  the index curve s_p = v_c0^2 / (2 g f_eq), as the paper did ("minimizing the sum of
+  squares of deviations of each data point from the index curve", Figs 5-6 in metres).
+
+:func:`fit_test_data` runs all three (a row of Table 2 and of Table 3).
+
+Residuals are *model minus measured*, the sign of Eqs 22 and 23: Schneider's data, 9 of 12
+points above the curves, has the negative mean deviation of Fig 6 (-1.64 m).
+:func:`residual_statistics` gives their mean, standard deviation and the data of a normal
+probability plot (Figs 5-6) with Blom's plotting positions (i - 3/8)/(n + 1/4).
+
+Standard errors come from the Jacobian at the minimum, cov = s^2 (J^T J)^-1 with
+s^2 = Q/(n - p). They are a linearisation: a parameter at a bound has none (NaN; the others'
+are then conditional on it staying at the bound), and a nearly singular J^T J (the trough)
+makes them unreliable. Each fit says so in ``notes``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
+from typing import NamedTuple
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.special import ndtri
+
+from .parameters import PRESETS, G, resolve_parameters
+from .reconstruction import reconstruction_coefficients
+from .throw import throw_distance
+from .xl_models import BilinearXL
+
+__all__ = [
+    "DEFAULT_FIT_BOUNDS",
+    "DEFAULT_FITTED",
+    "PHYSICAL_DRAG_FACTOR",
+    "DragFactorCheck",
+    "FeqFit",
+    "ReconstructionFit",
+    "ResidualStatistics",
+    "TestDataFit",
+    "ThrowFit",
+    "fit_feq",
+    "fit_reconstruction",
+    "fit_test_data",
+    "fit_throw_model",
+    "implied_drag_factor",
+    "residual_statistics",
+]
+
+DEFAULT_FITTED = MappingProxyType({"wrap": ("f_p", "theta"), "forward": ("f_p", "alpha")})
+"""Parameters the paper fitted (Eq 22): (f_p, theta) for wrap, (f_p, alpha) for forward."""
+
+DEFAULT_FIT_BOUNDS = MappingProxyType(
+    {
+        "f_p": (0.7, 0.8),
+        "theta": (-30.0, 60.0),
+        "alpha": (0.5, 2.0),
+        "h": (0.0, 2.5),
+        "x_L": (0.0, 5.0),
+        "mu": (0.0, 1.5),
+        "phi": (-20.0, 20.0),
+    }
+)
+"""Default bounds of each fittable parameter. f_p: 0.7-0.8, as the paper constrained it (Q's
+trough; Hill's mean 0.74). theta: -30 to 60 deg, wide around every wrap fit of Table 2
+(4.2-35 deg). alpha: 0.5-2 around the forward fits (1.2-1.3). The others: wide physical
+ranges."""
+
+PHYSICAL_DRAG_FACTOR = (0.0, 1.5)
+"""Range (low excluded, high included) of a pedestrian-ground drag factor that Eq 24's check
+accepts as physical. A drag factor <= 0 is meaningless (the paper's Kramer example,
+f_p = -0.69); measured values lie between about 0.45 and 0.8 (Fricke, Bratten, Hill), and a
+value above 1.5 would be a grip no sliding body on a road has."""
+
+_DOMAIN_TEXT = {
+    "theta": (-90.0, 90.0, "-90 < theta < 90 deg", True),
+    "phi": (-90.0, 90.0, "-90 < phi < 90 deg", True),
+    "h": (0.0, math.inf, "h >= 0 m", False),
+    "f_p": (0.0, math.inf, "f_p > 0", True),
+    "mu": (0.0, math.inf, "mu >= 0", False),
+    "alpha": (0.0, math.inf, "alpha > 0", True),
+    "x_L": (0.0, math.inf, "x_L >= 0 m", False),
+}
+_GRID_POINTS = {1: 41, 2: 21, 3: 9}
+_TROUGH_CORRELATION = 0.99
+_STARTS = 3
+
+
+class ResidualStatistics(NamedTuple):
+    """Residual statistics as the paper reports them (Figs 5-6), in the residuals' unit.
+
+    ``mean`` and ``sd`` (sample standard deviation, n - 1) of the residuals; the normal
+    probability plot is ``sorted_residuals`` against ``normal_quantiles`` (the standard normal
+    quantiles of Blom's plotting positions ``probabilities`` = (i - 3/8)/(n + 1/4),
+    i = 1..n). Normal residuals plot as a straight line through (0, mean) of slope sd.
+    """
+
+    n: int
+    mean: float
+    sd: float
+    rms: float
+    sorted_residuals: np.ndarray
+    probabilities: np.ndarray
+    normal_quantiles: np.ndarray
+
+
+def residual_statistics(residuals) -> ResidualStatistics:
+    """Mean, standard deviation and normal-probability-plot data of residuals (Figs 5-6).
+
+    >>> r = residual_statistics([1.0, -1.0, 0.5, -0.5])
+    >>> r.mean, round(r.sd, 4), [round(float(z), 3) for z in r.normal_quantiles]
+    (0.0, 0.9129, [-1.049, -0.299, 0.299, 1.049])
+    """
+    x = np.asarray(residuals, dtype=float).ravel()
+    if x.size == 0:
+        raise ValueError("residuals must hold at least one value")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("residuals must be finite numbers (got NaN or inf)")
+    n = x.size
+    i = np.arange(1, n + 1)
+    p = (i - 0.375) / (n + 0.25)
+    return ResidualStatistics(
+        n=n,
+        mean=float(np.mean(x)),
+        sd=float(np.std(x, ddof=1)) if n > 1 else math.nan,
+        rms=float(np.sqrt(np.mean(x * x))),
+        sorted_residuals=np.sort(x),
+        probabilities=p,
+        normal_quantiles=ndtri(p),
+    )
+
+
+def _data(speeds, throws, *, positive_speed=False, positive_throw=False):
+    """Validated 1-D float arrays of equal length (any shape of equal size is flattened)."""
+    out = []
+    for name, values, positive in (
+        ("speeds", speeds, positive_speed),
+        ("throws", throws, positive_throw),
+    ):
+        try:
+            arr = np.asarray(values, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be numbers (m/s for speeds, m for throws)") from None
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(
+                f"{name}[{k}] is not a finite number ({arr[k]!r}): test data must not hold NaN "
+                f"or inf ({int(bad.sum())} such value(s))"
+            )
+        neg = (arr <= 0) if positive else (arr < 0)
+        if neg.any():
+            k = int(np.flatnonzero(neg)[0])
+            rule = "> 0" if positive else ">= 0"
+            raise ValueError(f"{name}[{k}] must be {rule} (got {arr[k]!r})")
+        out.append(arr)
+    if out[0].size != out[1].size:
+        raise ValueError(
+            f"speeds and throws must pair up: got {out[0].size} speeds and {out[1].size} throws"
+        )
+    if out[0].size == 0:
+        raise ValueError("no test data: speeds and throws are empty")
+    return out[0], out[1]
+
+
+def _covariance(J: np.ndarray, Q: float, n: int, free: np.ndarray):
+    """cov = s^2 (J^T J)^-1 over the free parameters; NaN rows/columns elsewhere."""
+    p = J.shape[1]
+    cov = np.full((p, p), math.nan)
+    notes = []
+    k = int(free.sum())
+    dof = n - k
+    if k == 0:
+        return cov, math.nan, notes
+    if dof <= 0:
+        notes.append(
+            f"no degrees of freedom ({n} points, {k} free parameters): no standard errors"
+        )
+        return cov, math.nan, notes
+    s2 = Q / dof
+    Jf = J[:, free]
+    JtJ = Jf.T @ Jf
+    # Scale to unit diagonal before judging the condition: units must not matter.
+    d = np.sqrt(np.diag(JtJ))
+    if np.any(d == 0):
+        notes.append("a fitted parameter has no effect on the residuals: no standard errors")
+        return cov, s2, notes
+    C = JtJ / np.outer(d, d)
+    cond = np.linalg.cond(C)
+    if cond > 1e12:
+        notes.append(
+            f"J^T J is singular to working precision (condition {cond:.2g} after scaling): "
+            "the data do not determine the parameters separately; no standard errors"
+        )
+        return cov, s2, notes
+    inv = np.linalg.inv(C) / np.outer(d, d)
+    idx = np.flatnonzero(free)
+    cov[np.ix_(idx, idx)] = s2 * inv
+    return cov, s2, notes
+
+
+def _trough_notes(names, cov) -> list[str]:
+    """Flag pairs of parameters whose estimates are correlated beyond |r| = 0.99: Q forms a
+    trough along which one compensates the other (the paper's finding for f_p and theta)."""
+    notes = []
+    sd = np.sqrt(np.diag(cov))
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            r = cov[i, j] / (sd[i] * sd[j])
+            if math.isfinite(r) and abs(r) > _TROUGH_CORRELATION:
+                notes.append(
+                    f"{names[i]} and {names[j]} are correlated (r = {r:.4f}): Q forms a trough "
+                    "along which one compensates the other, so each is poorly determined on "
+                    "its own (see standard_errors) although the curve is well determined"
+                )
+    return notes
+
+
+class ThrowFit(NamedTuple):
+    """Least-squares fit of the forward model to test data, Eq 22 (Table 2)."""
+
+    collision: str
+    parameters: tuple[str, ...]
+    """Names of the fitted parameters, in the order of ``values``."""
+    values: np.ndarray
+    standard_errors: np.ndarray
+    """From cov = s^2 (J^T J)^-1 over all fitted parameters at the fitted values (the
+    linearisation ignores the bounds): how well the data alone determine each parameter."""
+    conditional_standard_errors: np.ndarray
+    """The same with every parameter at a bound held fixed there (NaN for those): valid only
+    if the bound is taken as known. Much smaller than ``standard_errors`` along a trough."""
+    at_bound: np.ndarray
+    bounds: tuple[tuple[float, float], ...]
+    covariance: np.ndarray
+    """cov = s^2 (J^T J)^-1 of all fitted parameters, [units of the parameters squared]."""
+    Q: float
+    """Eq 22 at the minimum, [m^2]."""
+    n: int
+    residual_sd: float
+    """s = sqrt(Q/(n - p)), [m]."""
+    residuals: np.ndarray
+    """Model minus measured throw distance for each data point, [m]."""
+    statistics: ResidualStatistics
+    model_parameters: Mapping
+    """Every model parameter of the fitted model, for ``throw_distance(v, **model_parameters)``
+    (the collision type included)."""
+    A: float
+    B: float
+    """Eqs 18 and 16 with the fitted parameters, B with x_L averaged over the data's speeds,
+    as in Table 2, [sqrt(m)/s] and [m]."""
+    notes: tuple[str, ...]
+    """Why the standard errors may not be reliable (at a bound, trough, no dof); empty when
+    the linearisation applies."""
+
+    def value(self, name: str) -> float:
+        """Fitted value of parameter ``name``."""
+        return float(self.values[self.parameters.index(name)])
+
+    def standard_error(self, name: str) -> float:
+        return float(self.standard_errors[self.parameters.index(name)])
+
+
+def _fit_bounds(fit: tuple[str, ...], bounds: Mapping | None) -> list[tuple[float, float]]:
+    out = []
+    bounds = dict(bounds or {})
+    unknown = set(bounds) - set(fit)
+    if unknown:
+        raise ValueError(
+            f"bounds given for parameters that are not fitted: {', '.join(sorted(unknown))}"
+        )
+    for name in fit:
+        lo, hi = bounds.get(name, DEFAULT_FIT_BOUNDS[name])
+        lo, hi = float(lo), float(hi)
+        dlo, dhi, text, open_low = _DOMAIN_TEXT[name]
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise ValueError(
+                f"bounds of {name} must be finite with low < high (got ({lo!r}, {hi!r}))"
+            )
+        if lo < dlo or (open_low and lo == dlo) or hi > dhi or (name in ("theta", "phi")
+                                                                 and hi == dhi):
+            raise ValueError(
+                f"bounds of {name} must lie inside its domain ({text}); got ({lo:g}, {hi:g})"
+            )
+        out.append((lo, hi))
+    return out
+
+
+def _grid_starts(residual, bounds, k_starts: int) -> list[np.ndarray]:
+    """The best ``k_starts`` points of a regular grid over the bounded box (vectorized)."""
+    p = len(bounds)
+    m = _GRID_POINTS.get(p, 5)
+    axes = [np.linspace(lo, hi, m) for lo, hi in bounds]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    points = np.stack([g.ravel() for g in mesh], axis=1)  # (G, p)
+    r = residual(points.T[:, None, :])  # residual broadcasts to (n, G)
+    Q = np.sum(r * r, axis=0)
+    Q = np.where(np.isfinite(Q), Q, np.inf)
+    order = np.argsort(Q, kind="stable")
+    return [points[i] for i in order[:k_starts]]
+
+
+def fit_throw_model(
+    speeds,
+    throws,
+    *,
+    collision: str = "wrap",
+    fit: Sequence[str] | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+    theta=None,
+    phi=None,
+    h=None,
+    f_p=None,
+    mu=None,
+    alpha=None,
+    m_c=None,
+    m_p=None,
+    x_L=None,
+    g=None,
+) -> ThrowFit:
+    """Fit model parameters to measured (speed, throw) pairs by least squares in throw, Eq 22.
+
+    Parameters
+    ----------
+    speeds : array_like
+        Measured vehicle impact speeds v_c0e, [m/s], >= 0.
+    throws : array_like
+        Measured throw distances s_pe, [m], >= 0, paired with ``speeds``.
+    collision : {"wrap", "forward"}
+        Preset of the fixed parameters, and of the fitted pair: (f_p, theta) for wrap,
+        (f_p, alpha) for forward projection (:data:`DEFAULT_FITTED`).
+    fit : sequence of str, optional
+        Parameters to fit instead, from theta, phi, h, f_p, mu, alpha, x_L.
+    bounds : mapping, optional
+        ``{name: (low, high)}`` replacing :data:`DEFAULT_FIT_BOUNDS` (f_p 0.7-0.8).
+    theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L, g
+        Fixed values of the parameters not fitted (``None``: the preset; ``mu=None`` follows
+        f_p, fitted or not).
+
+    Returns
+    -------
+    ThrowFit
+
+    Examples
+    --------
+    Data made with f_p = 0.75 and theta = 10 deg are fitted back exactly:
+
+    >>> import numpy as np
+    >>> v = np.linspace(6.0, 20.0, 8)
+    >>> s = throw_distance(v, f_p=0.75, theta=10.0)
+    >>> r = fit_throw_model(v, s)
+    >>> [round(float(x), 4) for x in r.values], round(r.Q, 12)
+    ([0.75, 10.0], 0.0)
+    """
+    v, s = _data(speeds, throws)
+    if collision not in PRESETS:
+        resolve_parameters(collision)  # raises the error naming the collision types
+    if isinstance(fit, str):
+        fit = (fit,)
+    fit = tuple(DEFAULT_FITTED[collision] if fit is None else fit)
+    unknown = [name for name in fit if name not in _DOMAIN_TEXT]
+    if unknown or len(set(fit)) != len(fit) or not fit:
+        raise ValueError(
+            f"fit must name distinct parameters from {', '.join(_DOMAIN_TEXT)} (got {fit!r})"
+        )
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    clash = [name for name in fit if given[name] is not None]
+    if clash:
+        raise ValueError(f"{', '.join(clash)} is fitted: do not also give it a fixed value")
+    n, p = v.size, len(fit)
+    if n < p:
+        raise ValueError(
+            f"fewer data points ({n}) than fitted parameters ({p}: {', '.join(fit)})"
+        )
+    box = _fit_bounds(fit, bounds)
+    fixed = {k: val for k, val in given.items() if k not in fit}
+    # Validate the fixed parameters (and the collision) once, before the search.
+    throw_distance(v, collision=collision, **{k: val for k, val in fixed.items()},
+                   **{name: 0.5 * (lo + hi) for name, (lo, hi) in zip(fit, box, strict=True)})
+
+    def model(x) -> np.ndarray:
+        params = dict(fixed)
+        params.update({name: x[i] for i, name in enumerate(fit)})
+        vv = v if np.ndim(x[0]) == 0 else v[:, None]
+        return throw_distance(vv, collision=collision, errors="nan", **params)
+
+    def residual(x) -> np.ndarray:
+        return model(x) - (s if np.ndim(x[0]) == 0 else s[:, None])
+
+    lo = np.array([b[0] for b in box])
+    hi = np.array([b[1] for b in box])
+    best = None
+    for x0 in _grid_starts(residual, box, _STARTS):
+        res = least_squares(
+            residual, x0, bounds=(lo, hi), method="trf", x_scale=hi - lo,
+            ftol=1e-14, xtol=1e-14, gtol=1e-14, max_nfev=2000,
+        )
+        if best is None or res.cost < best.cost:
+            best = res
+    x = best.x
+    r = residual(x)
+    Q = float(np.sum(r * r))
+    tol = 1e-7 * (hi - lo)
+    at_bound = (best.active_mask != 0) | (x - lo <= tol) | (hi - x <= tol)
+    J = _central_jacobian(residual, x, lo, hi)
+    cov, s2, notes = _covariance(J, Q, n, np.ones(p, bool))
+    cov_cond, _, notes_cond = _covariance(J, Q, n, ~at_bound)
+    notes += [note for note in notes_cond if note not in notes]
+    notes += _trough_notes(fit, cov)
+    for name, flag, val in zip(fit, at_bound, x, strict=True):
+        if flag:
+            notes.insert(
+                0,
+                f"{name} = {val:.6g} is at its bound: the minimum of Q lies at or beyond it, so "
+                f"the standard errors are a linearisation at the bound, and the conditional "
+                f"ones hold only if {name} = {val:.6g} is taken as known",
+            )
+    se = np.sqrt(np.clip(np.diag(cov), 0, None))
+    se_cond = np.sqrt(np.clip(np.diag(cov_cond), 0, None))
+    params = resolve_parameters(collision, **fixed, **{nm: float(x[i]) for i, nm in
+                                                       enumerate(fit)})
+    A, B = _table2_coefficients(collision, params, v)
+    return ThrowFit(
+        collision=collision,
+        parameters=fit,
+        values=np.array(x, dtype=float),
+        standard_errors=se,
+        conditional_standard_errors=se_cond,
+        at_bound=np.asarray(at_bound, bool),
+        bounds=tuple(box),
+        covariance=cov,
+        Q=Q,
+        n=n,
+        residual_sd=math.sqrt(s2) if math.isfinite(s2) else math.nan,
+        residuals=r,
+        statistics=residual_statistics(r),
+        model_parameters=MappingProxyType({"collision": collision, **params}),
+        A=A,
+        B=B,
+        notes=tuple(notes),
+    )
+
+
+def _central_jacobian(residual, x, lo, hi) -> np.ndarray:
+    """Jacobian of the residuals by central differences (one-sided at a bound)."""
+    cols = []
+    for j in range(x.size):
+        step = 1e-6 * max(hi[j] - lo[j], abs(x[j]), 1e-3)
+        up = x.copy()
+        dn = x.copy()
+        up[j] = min(x[j] + step, hi[j])
+        dn[j] = max(x[j] - step, lo[j])
+        cols.append((residual(up) - residual(dn)) / (up[j] - dn[j]))
+    return np.stack(cols, axis=1)
+
+
+def _mean_x_L(collision: str, x_L, v: np.ndarray) -> float:
+    if isinstance(x_L, BilinearXL):
+        return float(np.mean(x_L(v)))
+    return float(x_L)
+
+
+def _table2_coefficients(collision, params, v):
+    """A of Eq 18 and B of Eq 16 with x_L averaged over the data's speeds (Table 2)."""
+    xl = _mean_x_L(collision, params["x_L"], v)
+    c = reconstruction_coefficients(
+        collision=collision, theta=params["theta"], h=params["h"], f_p=params["f_p"],
+        alpha=params["alpha"], m_c=params["m_c"], m_p=params["m_p"], x_L=xl, g=params["g"],
+    )
+    return float(c.A), float(c.B)
+
+
+class DragFactorCheck(NamedTuple):
+    """Eq 24: the drag factor f_p = (B - x_L)/h implied by a fitted B."""
+
+    f_p: float
+    physical: bool
+    """True when :data:`PHYSICAL_DRAG_FACTOR` [0] < f_p <= [1]."""
+    reason: str
+    """Why it is not physical ('' when it is)."""
+    x_L: float
+    h: float
+
+
+def implied_drag_factor(B, *, x_L, h, physical=PHYSICAL_DRAG_FACTOR) -> DragFactorCheck:
+    """Eq 24, f_p = (B - x_L)/h: the drag factor a fitted B implies, flagged when not physical.
+
+    ``B``, ``x_L`` [m] and ``h`` [m] > 0. ``physical`` = (low, high): f_p must be > low and
+    <= high (default 0 < f_p <= 1.5, :data:`PHYSICAL_DRAG_FACTOR`).
+
+    The paper's example (Kramer, adult/dummy/wrap, Table 3): B = 0.31 m with x_L = 1.0 m and
+    h = 1.0 m gives f_p = -0.69, which "certainly does not make physical sense":
+
+    >>> c = implied_drag_factor(0.31, x_L=1.0, h=1.0)
+    >>> round(c.f_p, 2), c.physical
+    (-0.69, False)
+    """
+    for name, value in (("B", B), ("x_L", x_L), ("h", h)):
+        if isinstance(value, bool) or not np.isscalar(value) or not math.isfinite(float(value)):
+            raise ValueError(f"{name} must be a finite number in m (got {value!r})")
+    B, x_L, h = float(B), float(x_L), float(h)
+    if h <= 0:
+        raise ValueError(f"h must be > 0 m for Eq 24 (got {h!r})")
+    if x_L < 0:
+        raise ValueError(f"x_L must be >= 0 m (got {x_L!r})")
+    low, high = (float(b) for b in physical)
+    f = (B - x_L) / h
+    if f <= low:
+        reason = (f"f_p = (B - x_L)/h = {f:.3g} is <= {low:g}: B = {B:.3g} m is below "
+                  f"x_L + {low:g} h, no physical drag factor gives it")
+    elif f > high:
+        reason = (f"f_p = (B - x_L)/h = {f:.3g} exceeds {high:g}: no pedestrian slides with "
+                  "that much drag")
+    else:
+        reason = ""
+    return DragFactorCheck(f, reason == "", reason, x_L, h)
+
+
+class ReconstructionFit(NamedTuple):
+    """Unconstrained least-squares fit of Eq 17 in speed, Eq 23 (Table 3)."""
+
+    A: float
+    """[sqrt(m)/s]"""
+    B: float
+    """[m]"""
+    standard_errors: np.ndarray
+    """(se of A, se of B) from cov = s^2 (J^T J)^-1."""
+    covariance: np.ndarray
+    Q: float
+    """Eq 23 at the minimum, [(m/s)^2]."""
+    n: int
+    residual_sd: float
+    """[m/s]"""
+    residuals: np.ndarray
+    """Model minus measured speed for each data point, [m/s]."""
+    statistics: ResidualStatistics
+    n_below_B: int
+    """Data points with a throw shorter than the fitted B, where Eq 17 gives no speed (the
+    fit uses 0 there)."""
+    drag_factor: DragFactorCheck
+    """Eq 24's check of B."""
+    notes: tuple[str, ...]
+
+
+def _eq17(A, B, s):
+    return A * np.sqrt(np.maximum(s - B, 0.0))
+
+
+def fit_reconstruction(
+    speeds,
+    throws,
+    *,
+    collision: str = "wrap",
+    x_L=None,
+    h=None,
+    B_bounds: tuple[float, float] = (-math.inf, math.inf),
+    physical=PHYSICAL_DRAG_FACTOR,
+) -> ReconstructionFit:
+    """Fit A and B of Eq 17, v_c0 = A sqrt(s_p - B), by least squares in speed (Eq 23).
+
+    Unconstrained, as the paper did (Table 3). Where a fitted B exceeds a measured throw,
+    Eq 17 has no speed for that point; the fit takes the model speed there as 0 (so Q stays
+    continuous) and reports the count in ``n_below_B``. Table 3 prints B = 0.00 for four
+    data sets, which suggests the paper bounded B >= 0 after all: pass ``B_bounds=(0, inf)``
+    to do the same.
+
+    Eq 24's check uses ``h`` (default: the collision preset's, 1.0 m adult / 0.4 m child) and
+    ``x_L`` (default: the preset's x_L averaged over the data's speeds, Fig 3 for wrap).
+
+    Parameters
+    ----------
+    speeds : array_like
+        Measured vehicle speeds, [m/s], >= 0.
+    throws : array_like
+        Measured throw distances, [m], >= 0.
+
+    Examples
+    --------
+    Noise-free data on Eq 17 with A = 3.83 and B = 2.05 (Table 2, Dettinger):
+
+    >>> import numpy as np
+    >>> s = np.linspace(5.0, 40.0, 6)
+    >>> r = fit_reconstruction(3.83 * np.sqrt(s - 2.05), s)
+    >>> round(r.A, 6), round(r.B, 6), r.drag_factor.physical
+    (3.83, 2.05, True)
+    """
+    v, s = _data(speeds, throws)
+    n = v.size
+    if n < 2:
+        raise ValueError(f"fewer data points ({n}) than fitted parameters (2: A, B)")
+    b_lo, b_hi = (float(b) for b in B_bounds)
+    if not b_lo < b_hi or math.isnan(b_lo) or math.isnan(b_hi):
+        raise ValueError(f"B_bounds must be (low, high) with low < high (got {B_bounds!r})")
+    preset = resolve_parameters(collision, x_L=x_L, h=h)
+    if s.max() <= b_lo:
+        raise ValueError("every throw is at or below the lower bound of B: Eq 17 has no speed")
+
+    def residual(x):
+        return _eq17(x[0], x[1], s) - v
+
+    def jac(x):
+        root = np.sqrt(np.maximum(s - x[1], 0.0))
+        with np.errstate(divide="ignore"):
+            dB = np.where(root > 0, -x[0] / (2.0 * np.where(root > 0, root, 1.0)), 0.0)
+        return np.stack([root, dB], axis=1)
+
+    def profile_A(B):
+        root = np.sqrt(np.maximum(s - B, 0.0))
+        denominator = np.sum(root * root)
+        return float(np.sum(root * v) / denominator) if denominator > 0 else math.nan
+
+    # Starts: the straight line s = B + v^2 / A^2 (exact on noise-free data) and the best B of
+    # a scan with A profiled out (A is linear for fixed B).
+    starts = []
+    slope, intercept = np.polyfit(v * v, s, 1) if np.ptp(v) > 0 else (math.nan, math.nan)
+    if slope > 0 and b_lo <= intercept < min(b_hi, s.max()):
+        starts.append((1.0 / math.sqrt(slope), intercept))
+    span = max(float(np.ptp(s)), 1.0)
+    grid = np.linspace(max(b_lo, s.min() - 2 * span), min(b_hi, s.max()) - 1e-9 * span, 401)
+    grid = grid[np.isfinite(grid)]
+    q_scan = []
+    for B in grid:
+        A = profile_A(B)
+        q_scan.append(np.sum((_eq17(A, B, s) - v) ** 2) if math.isfinite(A) and A > 0
+                      else math.inf)
+    if q_scan and math.isfinite(min(q_scan)):
+        B0 = float(grid[int(np.argmin(q_scan))])
+        starts.append((profile_A(B0), B0))
+    if not starts:
+        raise ValueError("the test data do not determine A and B of Eq 17 (no start found)")
+    best = None
+    for x0 in starts:
+        x0 = (x0[0], min(max(x0[1], b_lo), b_hi)) if math.isfinite(b_lo) or math.isfinite(
+            b_hi) else x0
+        res = least_squares(residual, np.array(x0, float), jac=jac,
+                            bounds=([-math.inf, b_lo], [math.inf, b_hi]), method="trf",
+                            ftol=1e-15, xtol=1e-15, gtol=1e-15, max_nfev=5000)
+        if best is None or res.cost < best.cost:
+            best = res
+    A, B = (float(x) for x in best.x)
+    r = residual(best.x)
+    Q = float(np.sum(r * r))
+    at_bound = np.array([False, best.active_mask[1] != 0])
+    J = jac(best.x)
+    cov, s2, notes = _covariance(J, Q, n, ~at_bound)
+    below = int(np.count_nonzero(s < B))
+    if at_bound[1]:
+        notes.insert(0, f"B = {B:.6g} m is at its bound: it has no standard error")
+    if below:
+        notes.append(
+            f"{below} of {n} throws are shorter than B = {B:.4g} m: Eq 17 gives them no speed "
+            "(taken as 0 in the fit)"
+        )
+    xl = _mean_x_L(collision, preset["x_L"], v)
+    check = implied_drag_factor(B, x_L=xl, h=float(preset["h"]), physical=physical)
+    if not check.physical:
+        notes.append(f"Eq 24: {check.reason}")
+    return ReconstructionFit(
+        A=A,
+        B=B,
+        standard_errors=np.sqrt(np.clip(np.diag(cov), 0, None)),
+        covariance=cov,
+        Q=Q,
+        n=n,
+        residual_sd=math.sqrt(s2) if math.isfinite(s2) else math.nan,
+        residuals=r,
+        statistics=residual_statistics(r),
+        n_below_B=below,
+        drag_factor=check,
+        notes=tuple(notes),
+    )
+
+
+class FeqFit(NamedTuple):
+    """Least-squares f_eq of Eq 13 in throw distance (Table 2's f_eq column, Figs 5-6)."""
+
+    f_eq: float
+    standard_error: float
+    Q: float
+    """Sum of squared throw deviations at the minimum, [m^2]."""
+    n: int
+    residual_sd: float
+    """[m]"""
+    residuals: np.ndarray
+    """Index-curve throw minus measured throw, v^2/(2 g f_eq) - s_pe, [m]."""
+    statistics: ResidualStatistics
+
+
+def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
+    """f_eq of Eq 13 by least squares of the throw-distance deviations from the index curve.
+
+    Minimizes sum (v_i^2 / (2 g f_eq) - s_i)^2, the paper's "deviations of each data point
+    from the index curve given by Eq 13" (in metres, Figs 5-6). With c = 1/f_eq the curve is
+    linear in c, so the minimum is closed-form: c = sum(w s) / sum(w^2), w = v^2/(2 g); the
+    standard error of f_eq follows by the delta method, se(c)/c^2.
+
+    >>> import numpy as np
+    >>> v = np.array([8.0, 12.0, 16.0])
+    >>> round(fit_feq(v, v**2 / (2 * 9.81 * 0.65)).f_eq, 12)
+    0.65
+    """
+    v, s = _data(speeds, throws)
+    if isinstance(g, bool) or not np.isscalar(g) or not (math.isfinite(g) and g > 0):
+        raise ValueError(f"g must be a finite acceleration > 0 m/s^2 (got {g!r})")
+    n = v.size
+    w = v * v / (2.0 * g)
+    sww = float(np.sum(w * w))
+    if sww == 0:
+        raise ValueError("every speed is 0: the test data do not determine f_eq")
+    c = float(np.sum(w * s)) / sww
+    if c <= 0:
+        raise ValueError("the throws do not determine a positive f_eq (all throws are 0)")
+    r = c * w - s
+    Q = float(np.sum(r * r))
+    s2 = Q / (n - 1) if n > 1 else math.nan
+    se_c = math.sqrt(s2 / sww) if n > 1 else math.nan
+    return FeqFit(
+        f_eq=1.0 / c,
+        standard_error=se_c / c**2,
+        Q=Q,
+        n=n,
+        residual_sd=math.sqrt(s2) if n > 1 else math.nan,
+        residuals=r,
+        statistics=residual_statistics(r),
+    )
+
+
+class TestDataFit(NamedTuple):
+    """All three fits of one data set: Table 2 (model, f_eq) and Table 3 (A, B)."""
+
+    model: ThrowFit
+    reconstruction: ReconstructionFit
+    index: FeqFit
+
+
+TestDataFit.__test__ = False  # not a pytest test class despite its name
+
+
+def fit_test_data(
+    speeds,
+    throws,
+    *,
+    collision: str = "wrap",
+    fit: Sequence[str] | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+    B_bounds: tuple[float, float] = (-math.inf, math.inf),
+    **fixed,
+) -> TestDataFit:
+    """Eq 22 (:func:`fit_throw_model`), Eq 23 with Eq 24's check (:func:`fit_reconstruction`)
+    and Eq 13 (:func:`fit_feq`) on one set of (speed [m/s], throw [m]) test data.
+
+    ``fixed`` are the fixed model parameters of :func:`fit_throw_model`; ``h`` and ``x_L``
+    among them are also used for Eq 24's check.
+    """
+    model = fit_throw_model(speeds, throws, collision=collision, fit=fit, bounds=bounds,
+                            **fixed)
+    h = model.model_parameters["h"]
+    x_L = model.model_parameters["x_L"]
+    recon = fit_reconstruction(speeds, throws, collision=collision, h=h, x_L=x_L,
+                               B_bounds=B_bounds)
+    index = fit_feq(speeds, throws, g=model.model_parameters["g"])
+    return TestDataFit(model, recon, index)
