@@ -86,3 +86,16 @@ def test_large_batch_solves_in_one_call():
     v = pt.vehicle_speed(s, phi=3.0)
     assert v.shape == s.shape
     assert np.allclose(pt.throw_distance(v, phi=3.0), s, rtol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(v=speeds, p=params)
+def test_scalar_path_equals_array_path(v, p):
+    # Scalar calls take a float-only path (Excel calls cell by cell): same equations, so
+    # the two agree to rounding (1e-13: different order of a few operations).
+    s_scalar = pt.throw_distance(v, **p)
+    s_array = pt.throw_distance(np.array([v]), **p)[0]
+    assert s_scalar == pytest.approx(s_array, rel=1e-13, abs=1e-13)
+    assert pt.vehicle_speed(s_scalar, **p) == pytest.approx(
+        pt.vehicle_speed(np.array([s_scalar]), **p)[0], rel=1e-12
+    )

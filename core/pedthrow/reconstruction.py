@@ -26,16 +26,20 @@ rounding. On a grade, with the bilinear x_L, or where the body sticks at ground 
 
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
 
+from . import _kernel
 from ._validation import Checks, finite, finite_nonneg, scalar_or_array
 from .parameters import resolve_parameters
 from .throw import (
     _HARMLESS,
     _flight_and_slide,
     _safe_parameters,
+    _scalar_fast,
     _shape,
     check_model_parameters,
 )
@@ -220,10 +224,14 @@ def vehicle_speed(
     >>> round(vehicle_speed(15.45, phi=-5.0) * 3.6, 1)
     47.0
     """
-    p = resolve_parameters(
-        collision, theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
-        x_L=x_L, g=g,
-    )
+    given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
+                 x_L=x_L, g=g)
+    fast = _scalar_fast(s_p, collision, errors, given)
+    if fast is not None:
+        v = _solve_scalar(float(s_p), fast)
+        if v is not None:
+            return v
+    p = resolve_parameters(collision, **given)
     checks = Checks(errors)
     checks.require("s_p", s_p, finite, "a finite throw distance in m")
     check_model_parameters(checks, p)
@@ -235,8 +243,7 @@ def vehicle_speed(
     if mask is not None:
         S = np.where(mask, _HARMLESS["x_L"], S)
 
-    lo = np.zeros(shape)
-    s_min = np.broadcast_to(_flight_and_slide(lo, q)[0]["s_p"], shape)
+    s_min = np.broadcast_to(_flight_and_slide(np.zeros(_shape(0.0, q)), q)[0]["s_p"], shape)
     short = S < s_min
     if mask is not None:
         short &= ~mask
@@ -254,40 +261,145 @@ def vehicle_speed(
 
 
 def _solve(S, q, s_min, shape):
-    """Safeguarded Newton on s_p(v) = S with bracket [lo, hi] for every element."""
-    guess = np.broadcast_to(_initial_guess(S, q), shape).astype(float)
-    lo = np.zeros(shape)
-    hi = np.maximum(guess * 1.25, 1.0)
-    # Grow the upper bracket until s_p(hi) >= S everywhere.
-    for _ in range(64):
-        s_hi = np.broadcast_to(_flight_and_slide(hi, q)[0]["s_p"], shape)
-        low = s_hi < S
-        if not low.any():
-            break
-        lo = np.where(low, hi, lo)
-        hi = np.where(low, hi * 2.0, hi)
-    else:
-        raise ValueError("s_p is too long for the model: no speed below 1e19 m/s reaches it")
-    v = np.clip(guess, lo, hi)
+    """Safeguarded Newton on s_p(v) = S, elementwise.
+
+    Each element keeps a bracket [lo, hi] (hi = inf until an iterate overshoots); a Newton
+    step that leaves it is replaced by bisection (or a doubling while hi is unbounded).
+    ``s_p`` is increasing, continuously differentiable except at the two corners of the
+    bilinear x_L, and close to quadratic in v, so Newton from the grade-adjusted Eq 17 start
+    converges in 3-4 steps. A step of at most 1e-7 v that crosses no x_L corner leaves an
+    error of order (1e-7)^2: the element is accepted after that step without another
+    evaluation. Only the elements still moving are evaluated again.
+    """
+    S = np.ascontiguousarray(np.broadcast_to(S, shape), dtype=float).ravel()
+    s_min = np.broadcast_to(s_min, shape).ravel()
+    flat = {
+        name: value if isinstance(value, BilinearXL) or np.ndim(value) == 0
+        else np.broadcast_to(value, shape).ravel()
+        for name, value in q.items()
+    }
+    scalar = all(isinstance(x, BilinearXL) or np.ndim(x) == 0 for x in flat.values())
+    consts = _kernel.constants(flat, _kernel.SCALAR if scalar else _kernel.NUMPY)
+    x_L = flat["x_L"]
+    corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
+
+    v = np.maximum(_grade_adjusted_guess(S, flat), 0.0)
     at_min = S <= s_min
-    v = np.where(at_min, 0.0, v)
-    done = at_min.copy()
+    v[at_min] = 0.0
+    active = np.flatnonzero(~at_min)
+    lo = np.zeros(S.shape)
+    hi = np.full(S.shape, np.inf)
     for _ in range(_MAX_ITER):
-        comps, ds = _flight_and_slide(v, q, derivative=True)
-        F = np.broadcast_to(comps["s_p"], shape) - S
-        ds = np.broadcast_to(ds, shape)
-        lo = np.where(F < 0, v, lo)
-        hi = np.where(F > 0, v, hi)
+        if active.size == 0:
+            break
+        everything = active.size == S.size
+        if everything:
+            ca, va, Sa, la, ha = consts, v, S, lo, hi
+        else:
+            ca = consts if scalar else _take_constants(consts, active)
+            va, Sa, la, ha = v[active], S[active], lo[active], hi[active]
+        s_p, ds, redo = _kernel.evaluate_newton(va, ca)
+        if redo is not None:
+            idx = np.flatnonzero(redo)
+            cr = ca if scalar else _take_constants(ca, idx)
+            s_p[idx], ds[idx] = _kernel.evaluate(va[idx], cr, _kernel.NUMPY, derivative=True)
+        F = s_p - Sa
+        la = np.where(F < 0, va, la)
+        ha = np.where(F > 0, va, ha)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = F / ds
+        newton = va - step
+        bad = ~np.isfinite(newton) | (newton < la) | (newton > ha) | ~(ds > 0)
+        if bad.any():
+            fallback = np.where(np.isfinite(ha), 0.5 * (la + ha), 2.0 * va + 1.0)
+            newton = np.where(bad, fallback, newton)
+        scale = np.maximum(va, 1e-6)
+        small = np.abs(step) <= 1e-7 * scale
+        for corner in corners:
+            small &= (va > corner) == (newton > corner)
+        converged = (F == 0) | (~bad & small) | (ha - la <= 4e-16 * scale)
+        new_v = np.where(F == 0, va, newton)
+        if everything:
+            v, lo, hi = new_v, la, ha
+        else:
+            v[active], lo[active], hi[active] = new_v, la, ha
+        active = active[~converged]
+    return v.reshape(shape)
+
+
+def _take_constants(consts, index):
+    return SimpleNamespace(
+        **{
+            name: value[index] if isinstance(value, np.ndarray) and value.ndim else value
+            for name, value in vars(consts).items()
+        }
+    )
+
+
+def _grade_adjusted_guess(S, p):
+    """Eq 17's speed with the grade folded into the drag factor and gravity
+    (f_p -> f_p cos(phi) + sin(phi), g -> g cos(phi)): within a few per cent of the root."""
+    phi = np.radians(np.asarray(p["phi"], float))
+    adjusted = dict(p)
+    adjusted["f_p"] = np.asarray(p["f_p"], float) * np.cos(phi) + np.sin(phi)
+    adjusted["g"] = np.asarray(p["g"], float) * np.cos(phi)
+    return np.broadcast_to(_initial_guess(S, adjusted), S.shape).astype(float)
+
+
+def _solve_scalar(S: float, p: dict) -> float | None:
+    """The safeguarded Newton of :func:`_solve` for one throw, in floats (Excel calls cell by
+    cell). None when the throw is below the minimum: the array path then says why."""
+    xp = _kernel.SCALAR
+    c = _kernel.constants(p, xp)
+    s_min = _kernel.evaluate(0.0, c, xp)
+    if S < s_min:
+        return None
+    if S == s_min:
+        return 0.0
+    v = _scalar_guess(S, p)
+    x_L = p["x_L"]
+    corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
+    lo, hi = 0.0, float("inf")
+    for _ in range(_MAX_ITER):
+        s_p, ds = _kernel.evaluate(v, c, xp, derivative=True)
+        F = s_p - S
+        if F == 0:
+            return v
+        if F < 0:
+            lo = v
+        else:
+            hi = v
+        step = F / ds if ds > 0 else float("nan")
         newton = v - step
-        bad = ~np.isfinite(newton) | (newton <= lo) | (newton >= hi) | (ds <= 0)
-        v_new = np.where(bad, 0.5 * (lo + hi), newton)
-        converged = (F == 0) | (np.abs(v_new - v) <= 2e-15 * np.maximum(v, 1e-6)) | (
-            hi - lo <= 2e-15 * np.maximum(hi, 1e-6)
-        )
-        v = np.where(done | (F == 0), v, v_new)
-        done |= converged
-        if done.all():
-            break
+        bad = not (lo <= newton <= hi)
+        if bad:
+            newton = 0.5 * (lo + hi) if hi < float("inf") else 2.0 * v + 1.0
+        scale = max(v, 1e-6)
+        small = abs(step) <= 1e-7 * scale and all((v > k) == (newton > k) for k in corners)
+        if (not bad and small) or hi - lo <= 4e-16 * scale:
+            return newton
+        v = newton
     return v
+
+
+def _scalar_guess(S: float, p: dict) -> float:
+    """:func:`_grade_adjusted_guess` for one throw, in floats."""
+    phi, th = math.radians(float(p["phi"])), math.radians(float(p["theta"]))
+    f = float(p["f_p"]) * math.cos(phi) + math.sin(phi)
+    g = float(p["g"]) * math.cos(phi)
+    m_c, m_p = float(p["m_c"]), float(p["m_p"])
+    A_p2 = 2 * f * g / (f * f * math.sin(th) ** 2 + f * math.sin(2 * th) + math.cos(th) ** 2)
+    A = math.sqrt(A_p2) * (m_c + m_p) / (float(p["alpha"]) * m_c)
+    rest = S - f * float(p["h"])
+    x_L = p["x_L"]
+    if not isinstance(x_L, BilinearXL):
+        return A * math.sqrt(max(rest - float(x_L), 0.0))
+    v_lo = A * math.sqrt(max(rest - x_L.x1, 0.0))
+    if v_lo <= x_L.v1:
+        return v_lo
+    v_hi = A * math.sqrt(max(rest - x_L.x2, 0.0))
+    if v_hi >= x_L.v2:
+        return v_hi
+    m = x_L.slope
+    c = rest - x_L.x1 + m * x_L.v1  # v^2/A^2 + m v - c = 0 on the ramp
+    return 2.0 * c / (m + math.sqrt(m * m + 4.0 * max(c, 0.0) / (A * A)))

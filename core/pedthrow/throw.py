@@ -47,6 +47,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from . import _kernel
 from ._validation import (
     Checks,
     finite_nonneg,
@@ -150,70 +151,25 @@ def _flight_and_slide(v_c0, p, *, derivative=False):
 
     Returns ``(components_dict, ds_p/dv_c0 or None)``.
     """
+    c = _kernel.constants(p, _kernel.NUMPY)
     v = np.asarray(v_c0, dtype=float)
-    g = np.asarray(p["g"], float)
-    h = np.asarray(p["h"], float)
-    mu = np.asarray(p["mu"], float)
-    f_p = np.asarray(p["f_p"], float)
-    th = np.radians(np.asarray(p["theta"], float))
-    ph = np.radians(np.asarray(p["phi"], float))
-    sn, cs = np.sin(th), np.cos(th)
-    sp, cp = np.sin(ph), np.cos(ph)
-    m_c = np.asarray(p["m_c"], float)
-    m_p = np.asarray(p["m_p"], float)
+    out = _kernel.evaluate(v, c, _kernel.NUMPY, components=True, derivative=derivative)
+    return out if derivative else (out, None)
 
-    mass_ratio = m_c / (m_c + m_p)
-    v_c0_prime = mass_ratio * v  # Eq 3
-    k = np.asarray(p["alpha"], float) * mass_ratio
-    v_p0 = k * v  # Eq 2
-    a = v_p0 * sn  # launch velocity normal to the road
-    W = np.sqrt(a * a + 2.0 * g * h * cp)  # |v_pRy|, the impact speed normal to the road
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # Eq 5, written without cancellation for downward launches (a < 0):
-        # (a + W)(W - a) = 2 g h cos(phi).
-        t_up = (a + W) / (g * cp)
-        t_down = np.where(W - a > 0, 2.0 * h / (W - a), 0.0)
-    t_R = np.where(a >= 0, t_up, t_down)
-    v_pRx = v_p0 * cs - g * sp * t_R  # Eq 6
-    R = (v_p0 * cs - 0.5 * g * sp * t_R) * t_R  # Eq 4
-    v_pRy = -W  # Eq 7: v_p0 sin(theta) - g cos(phi) t_R = -W exactly
-    # Eq 9 with the Coulomb limit: the impulse mu*W opposes the tangential motion.
-    remaining = np.abs(v_pRx) - mu * W
-    stuck = remaining <= 0
-    v_pRx_prime = np.where(stuck, 0.0, np.sign(v_pRx) * remaining)
-    forward = v_pRx_prime >= 0
-    decel = np.where(forward, f_p * cp + sp, f_p * cp - sp)  # > 0 by the domain check
-    s = np.where(forward, 1.0, -1.0) * v_pRx_prime**2 / (2.0 * g * decel)  # Eq 10
-    x_L = _xl_value(p["x_L"], v)
-    s_p = x_L + R + s  # Eq 1
 
-    comps = dict(
-        v_c0_prime=v_c0_prime,
-        v_p0=v_p0,
-        t_R=t_R,
-        R=R,
-        v_pRx=v_pRx,
-        v_pRy=v_pRy,
-        v_pRx_prime=v_pRx_prime,
-        s=s,
-        x_L=x_L,
-        s_p=s_p,
-        stuck=stuck,
-    )
-    if not derivative:
-        return comps, None
+def _scalar_fast(value, collision, errors, given):
+    """The resolved parameters when a call is all-scalar and inside the domain, else None.
 
-    # d/dv_p0 of each piece (chain rule; dW/dv_p0 = sin(theta) a/W).
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a_over_W = np.where(W > 0, a / W, np.sign(sn))
-    dW = sn * a_over_W
-    dt = sn * t_R * np.where(W > 0, 1.0 / W, 0.0)  # = sin(theta) t_R / W
-    dR = cs * t_R + v_pRx * dt
-    dvx = cs - g * sp * dt
-    dvxp = np.where(stuck, 0.0, dvx - np.sign(v_pRx) * mu * dW)
-    ds = v_pRx_prime * dvxp / (g * decel) * np.where(forward, 1.0, -1.0)
-    ds_p = _xl_derivative(p["x_L"], v) + k * (dR + ds)
-    return comps, ds_p
+    Such calls skip the per-element machinery (Excel calls cell by cell)."""
+    if errors != "raise" and errors != "nan" or not _kernel.all_scalar(value):
+        return None
+    x = float(value)
+    if not np.isfinite(x):
+        return None
+    p = resolve_parameters(collision, **given)
+    if not _kernel.all_scalar(*p.values()) or not _kernel.scalar_domain_ok(p):
+        return None
+    return p
 
 
 def _fast_scalar_throw(v: np.ndarray, p: dict) -> np.ndarray | None:
@@ -391,6 +347,10 @@ def throw_distance(
     """
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
+    fast = _scalar_fast(v_c0, collision, errors, given)
+    if fast is not None and v_c0 >= 0:
+        return _kernel.evaluate(float(v_c0), _kernel.constants(fast, _kernel.SCALAR),
+                                _kernel.SCALAR)
     p, checks = _prepare(v_c0, collision, errors, given)
     v = np.asarray(v_c0, dtype=float)
     shape = _shape(v, p)

@@ -65,11 +65,15 @@ class BilinearXL:
 
     def __call__(self, v_c0):
         """x_L at vehicle impact speed ``v_c0`` [m/s], in [m]."""
+        if isinstance(v_c0, float):
+            return self.x1 + self.slope * (min(max(v_c0, self.v1), self.v2) - self.v1)
         v = np.asarray(v_c0, dtype=float)
         return self.x1 + self.slope * (np.clip(v, self.v1, self.v2) - self.v1)
 
     def derivative(self, v_c0):
         """dx_L/dv_c0 [s] (the ramp's slope inside (v1, v2), 0 outside)."""
+        if isinstance(v_c0, float):
+            return self.slope if self.v1 < v_c0 < self.v2 else 0.0
         v = np.asarray(v_c0, dtype=float)
         return np.where((v > self.v1) & (v < self.v2), self.slope, 0.0)
 
