@@ -283,7 +283,11 @@ def _solve(S, q, s_min, shape):
     x_L = flat["x_L"]
     corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
 
-    v = np.maximum(_grade_adjusted_guess(S, flat), 0.0)
+    v = None
+    if scalar and S.size >= _TABLE_MIN_SIZE:
+        v = _table_guess(S, flat, consts, float(s_min[0]))
+    if v is None:
+        v = np.maximum(_grade_adjusted_guess(S, flat), 0.0)
     at_min = S <= s_min
     v[at_min] = 0.0
     active = np.flatnonzero(~at_min)
@@ -325,6 +329,39 @@ def _solve(S, q, s_min, shape):
             v[active], lo[active], hi[active] = new_v, la, ha
         active = active[~converged]
     return v.reshape(shape)
+
+
+_TABLE_MIN_SIZE = 2048
+_TABLE_NODES = 256
+
+
+def _table_guess(S, p, consts, s_min):
+    """Start values for many throws that share scalar parameters: the inverse v(w) of
+    w = sqrt(s_p - s_min) solved at nodes equally spaced in w, then cubic Hermite
+    interpolation (slopes dv/dw = 2 w / s_p'(v)). v(w) is close to linear, so the start is
+    good to ~1e-9 except in the few intervals holding an x_L corner, which Newton then
+    polishes as usual. None when the table cannot be built (a zero slope at a node)."""
+    w = np.sqrt(np.maximum(S - s_min, 0.0))
+    w_top = float(w.max())
+    if not w_top > 0:
+        return None
+    w_nodes = np.linspace(0.0, w_top, _TABLE_NODES + 1)
+    v_nodes = _solve(s_min + w_nodes**2, p, np.full(w_nodes.shape, s_min), w_nodes.shape)
+    _, ds = _kernel.evaluate(v_nodes, consts, _kernel.NUMPY, derivative=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = np.where(w_nodes > 0, 2.0 * w_nodes / ds, 0.0)
+    if not np.all(np.isfinite(slope)):
+        return None
+    dw = w_top / _TABLE_NODES
+    x = w / dw
+    i = np.minimum(x.astype(np.intp), _TABLE_NODES - 1)
+    t = x - i
+    one_t = 1.0 - t
+    v = (1.0 + 2.0 * t) * one_t * one_t * v_nodes[i]
+    v += t * one_t * one_t * dw * slope[i]
+    v += t * t * (3.0 - 2.0 * t) * v_nodes[i + 1]
+    v -= t * t * one_t * dw * slope[i + 1]
+    return v
 
 
 def _take_constants(consts, index):
