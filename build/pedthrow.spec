@@ -1,0 +1,62 @@
+# PyInstaller spec of the standalone calculator: one-folder build, dist/pedthrow/pedthrow.
+# Build with `bash build/build.sh` (from anywhere); see the README, "Standalone calculator".
+# Set PEDTHROW_ONEFILE=1 for the one-file variant (dist/pedthrow-onefile), measured in
+# benchmarks/bench_calculator.py.
+import os
+import sys
+from pathlib import Path
+
+from PyInstaller.utils.hooks import collect_submodules
+
+ROOT = Path(SPECPATH).resolve().parent  # the repository (this file is in build/)
+sys.path[:0] = [str(ROOT / "core"), str(ROOT / "workbooks")]  # for collect_submodules
+ONEFILE = os.environ.get("PEDTHROW_ONEFILE") == "1"
+WITH_FIGURE = os.environ.get("PEDTHROW_NO_FIGURE") != "1"
+
+# What the calculator never imports, but PyInstaller's hooks or optional imports would drag in.
+excludes = [
+    # scipy stays in: pedthrow.uncertainty imports scipy.special at import (not lazily).
+    "scipy.io", "scipy.datasets", "scipy.misc",
+    "pytest", "_pytest", "hypothesis", "xlwings", "formulas", "pandas",
+    "IPython", "jedi", "setuptools", "pip", "PyInstaller", "docutils", "sphinx",
+    "pedthrow_xl",
+    # matplotlib backends and GUI toolkits the Agg figure does not use
+    "PyQt5", "PyQt6", "PySide2", "PySide6", "gi", "wx",
+    "matplotlib.backends.backend_qtagg", "matplotlib.backends.backend_qt5agg",
+    "matplotlib.backends.backend_tkagg", "matplotlib.backends.backend_webagg",
+    "matplotlib.backends.backend_gtk3agg", "matplotlib.backends.backend_gtk4agg",
+    "matplotlib.backends.backend_wxagg", "matplotlib.backends.backend_macosx",
+    "matplotlib.backends.backend_pdf", "matplotlib.backends.backend_ps",
+    "matplotlib.backends.backend_svg", "matplotlib.backends.backend_pgf",
+    "matplotlib.tests", "numpy.tests", "numpy.distutils", "PIL.ImageQt",
+    "tkinter.test", "lib2to3", "pydoc_data",
+]
+# The workbooks generator (openpyxl) is imported lazily by `pedthrow workbooks`: collect it.
+hiddenimports = ["pedthrow_calc.cli", "pedthrow_calc.gui", "pedthrow_calc.form"]
+hiddenimports += collect_submodules("pedthrow_workbooks")
+if WITH_FIGURE:
+    hiddenimports += ["pedthrow_calc.figure", "matplotlib.backends.backend_agg"]
+else:
+    excludes += ["matplotlib", "PIL", "kiwisolver", "contourpy", "fontTools"]
+
+a = Analysis(
+    [str(ROOT / "build" / "pedthrow_calc" / "__main__.py")],
+    pathex=[str(ROOT / "core"), str(ROOT / "build"), str(ROOT / "workbooks")],
+    hiddenimports=hiddenimports,
+    excludes=excludes,
+    noarchive=False,
+    optimize=0,  # keep asserts and docstrings: numpy uses docstrings at import
+)
+pyz = PYZ(a.pure)
+
+if ONEFILE:
+    exe = EXE(
+        pyz, a.scripts, a.binaries, a.datas, [],
+        name="pedthrow-onefile", console=True, strip=False, upx=False,
+    )
+else:
+    exe = EXE(
+        pyz, a.scripts, [], exclude_binaries=True,
+        name="pedthrow", console=True, strip=False, upx=False,
+    )
+    coll = COLLECT(exe, a.binaries, a.datas, name="pedthrow", strip=False, upx=False)

@@ -1,0 +1,196 @@
+"""The desktop window's logic, without a display: fields, validation per field, results.
+
+:class:`CalculatorForm` holds the text of each field as the user typed it. ``evaluate()``
+checks every field on its own (so that each invalid field is marked, not only the first),
+then asks :func:`pedthrow_calc.calc.compute_speed` for the case and says which fields a
+cross-field error (f_p against the grade, a throw shorter than the model's minimum) belongs
+to. The Tk window (:mod:`pedthrow_calc.gui`) only shows what this returns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .calc import (
+    MODEL_PARAMETERS,
+    PARAMETER_BY_NAME,
+    SPEED_UNIT_NAMES,
+    InputError,
+    SpeedCase,
+    Units,
+    compute_speed,
+    parameters_for_display,
+    parse_number,
+)
+
+__all__ = ["CalculatorForm", "FormResult", "FIELDS", "format_value"]
+
+# The window offers every model parameter but g (9.81 m/s^2 is not a reconstruction choice).
+WINDOW_PARAMETERS = tuple(p for p in MODEL_PARAMETERS if p.name != "g")
+FIELDS = ("throw",) + tuple(p.name for p in WINDOW_PARAMETERS)
+
+_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 1, "kg": 0, "lb": 0, "deg": 1}
+
+
+def format_value(value, unit: str = "") -> str:
+    if value is None:
+        return "n/a"
+    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
+    return f"{text} {unit}" if unit else text
+
+
+@dataclass
+class FormResult:
+    """What the window shows after an edit."""
+
+    errors: dict = field(default_factory=dict)  # field name -> message, for the field
+    case: SpeedCase | None = None
+    status: str = ""  # one line under the result: what is missing or wrong
+    speed_text: str = ""  # the headline, e.g. "55.6 km/h"
+    rows: list = field(default_factory=list)  # (label, value text, note)
+
+    @property
+    def ok(self) -> bool:
+        return self.case is not None
+
+
+def _fields_of(parameter: str) -> tuple[str, ...]:
+    """Field names an InputError's parameter (an option or positional name) refers to."""
+    names = []
+    for part in parameter.split("/"):
+        part = part.strip()
+        if part == "THROW":
+            names.append("throw")
+        for spec in MODEL_PARAMETERS:
+            if part == spec.option:
+                names.append(spec.name)
+        if part == "--x-L-bilinear":
+            names.append("x_L")
+    return tuple(n for n in names if n in FIELDS)
+
+
+class CalculatorForm:
+    """Text of every field, the unit system and the collision preset."""
+
+    def __init__(self, units: str = "km/h", collision: str = "wrap"):
+        self.units = Units.from_names(units)
+        self.collision = collision
+        self.texts = {name: "" for name in FIELDS}
+
+    # -- labels -------------------------------------------------------------------------
+    def unit_of(self, name: str) -> str:
+        if name == "throw":
+            return self.units.length
+        return self.units.of(PARAMETER_BY_NAME[name].kind)
+
+    def label_of(self, name: str) -> str:
+        if name == "throw":
+            return "throw distance s_p"
+        return f"{name}  {PARAMETER_BY_NAME[name].label}"
+
+    def preset_hint(self, name: str) -> str:
+        """What an empty field means, e.g. ``"preset 5.9"``."""
+        if name == "throw":
+            return "required"
+        value = parameters_for_display(self.collision, {}, self.units)[name]
+        if isinstance(value, dict):
+            return "preset: Fig 3, speed-dependent"
+        if name == "mu" and not self.texts["mu"].strip():
+            return "preset: = f_p"
+        return f"preset {format_value(value, self.unit_of(name))}"
+
+    # -- edits --------------------------------------------------------------------------
+    def set(self, name: str, text: str) -> None:
+        if name not in self.texts:
+            raise KeyError(f"no field {name!r}; fields: {', '.join(FIELDS)}")
+        self.texts[name] = text
+
+    def set_collision(self, collision: str) -> None:
+        if collision not in ("wrap", "forward"):
+            raise ValueError(f"collision must be 'wrap' or 'forward', got {collision!r}")
+        self.collision = collision
+
+    def set_units(self, units: str) -> None:
+        """Change the unit system and convert what is typed, so that no value silently
+        changes its meaning; a field that does not parse keeps its text."""
+        if units not in SPEED_UNIT_NAMES:
+            raise ValueError(f"units must be one of {SPEED_UNIT_NAMES}, got {units!r}")
+        new = Units.from_names(units)
+        for name, text in self.texts.items():
+            if not text.strip():
+                continue
+            kind = "length" if name == "throw" else PARAMETER_BY_NAME[name].kind
+            if kind not in ("length", "mass", "speed"):
+                continue
+            try:
+                value = parse_number(text, name)
+            except InputError:
+                continue
+            converted = new.from_si(self.units.to_si(value, kind), kind)
+            self.texts[name] = f"{converted:.6g}"
+        self.units = new
+
+    # -- evaluation ---------------------------------------------------------------------
+    def evaluate(self) -> FormResult:
+        result = FormResult()
+        for spec in WINDOW_PARAMETERS:
+            text = self.texts[spec.name]
+            if text.strip():
+                try:
+                    parse_number(text, spec.name, spec.rule, self.units.of(spec.kind))
+                except InputError as exc:
+                    result.errors[spec.name] = exc.message
+        throw = self.texts["throw"]
+        if throw.strip():
+            try:
+                parse_number(throw, "throw", "any", self.units.length)
+            except InputError as exc:
+                result.errors["throw"] = exc.message
+        if result.errors:
+            result.status = "correct the marked field" + ("s" if len(result.errors) > 1 else "")
+            return result
+        if not throw.strip():
+            result.status = f"type the throw distance in {self.units.length}"
+            return result
+        given = {spec.name: self.texts[spec.name] for spec in WINDOW_PARAMETERS}
+        try:
+            case = compute_speed(throw, units=self.units, collision=self.collision,
+                                 given=given)
+        except InputError as exc:
+            for name in _fields_of(exc.parameter) or ("throw",):
+                result.errors[name] = exc.message
+            result.status = exc.message
+            return result
+        except ValueError as exc:  # a core check not named after one field
+            result.errors["throw"] = str(exc)
+            result.status = str(exc)
+            return result
+        result.case = case
+        u = self.units
+        result.speed_text = format_value(case.speed, u.speed)
+        rows = [("impact speed v_c0 (Eqs 1-10)", result.speed_text, "Brach & Han")]
+        for c in case.comparisons:
+            value = format_value(c["value"], c["unit"]) if c["value"] is not None else "n/a"
+            note = c["note"] if c["value"] is not None else c["reason"]
+            rows.append((f"{c['label']} ({c['equation']})", value, note))
+        rows.append(("launch speed v_p0 (Eq 2)", format_value(case.components["v_p0"], u.speed),
+                     "compare with Searle's"))
+        rows.append(("f_eq (Eq 13)", format_value(case.f_eq), ""))
+        comps = case.components
+        rows.append(
+            ("flight t_R / range R / slide s",
+             f"{comps['t_R']:.3f} s / {format_value(comps['R'], u.length)} / "
+             f"{format_value(comps['s'], u.length)}",
+             "stuck at ground impact" if comps["stuck"] else "")
+        )
+        rows.append(("x_L", format_value(comps["x_L"], u.length), ""))
+        result.rows = rows
+        result.status = "; ".join(case.notes)
+        return result
+
+    def title(self, result: FormResult) -> str:
+        """The window title: the answer, so that it shows in the task bar too."""
+        if result.ok:
+            return (f"pedthrow: {result.speed_text} from "
+                    f"{format_value(result.case.throw, self.units.length)}")
+        return "pedthrow: impact speed from throw distance"

@@ -1,0 +1,151 @@
+"""The desktop window (Tk, standard library): impact speed from throw distance, as you type.
+
+All logic is in :class:`pedthrow_calc.form.CalculatorForm` (tested without a display); this
+module lays out the widgets, copies each keystroke into the form and shows its result. An
+invalid field is marked at the field (red background and the reason beside it), never by a
+dialog or a crash. The title bar carries the answer, e.g. ``pedthrow: 55.6 km/h from 18.78 m``.
+Escape or Ctrl+Q closes the window.
+"""
+
+from __future__ import annotations
+
+import tkinter as tk
+from tkinter import ttk
+
+from .calc import SPEED_UNIT_NAMES
+from .form import FIELDS, CalculatorForm
+
+__all__ = ["CalculatorWindow", "run"]
+
+_BAD = "#f6c6c6"
+_ERROR_FG = "#a00000"
+
+
+class CalculatorWindow:
+    """The window over a :class:`CalculatorForm`; ``root`` is a ``tk.Tk`` (or Toplevel)."""
+
+    def __init__(self, root: tk.Misc, units: str = "km/h", collision: str = "wrap"):
+        self.root = root
+        self.form = CalculatorForm(units=units, collision=collision)
+        self.vars: dict[str, tk.StringVar] = {}
+        self.entries: dict[str, tk.Entry] = {}
+        self.unit_labels: dict[str, ttk.Label] = {}
+        self.hint_labels: dict[str, ttk.Label] = {}
+        self._updating = False
+        root.title(self.form.title(self.form.evaluate()))
+        root.protocol("WM_DELETE_WINDOW", self.close)
+        root.bind("<Escape>", lambda _e: self.close())
+        root.bind("<Control-q>", lambda _e: self.close())
+
+        frame = ttk.Frame(root, padding=10)
+        frame.grid(sticky="nsew")
+        root.columnconfigure(0, weight=1)
+        root.rowconfigure(0, weight=1)
+
+        top = ttk.Frame(frame)
+        top.grid(row=0, column=0, columnspan=4, sticky="w", pady=(0, 8))
+        ttk.Label(top, text="units").pack(side="left")
+        self.units_var = tk.StringVar(value=self.form.units.speed)
+        units_box = ttk.Combobox(top, textvariable=self.units_var, values=SPEED_UNIT_NAMES,
+                                 state="readonly", width=6)
+        units_box.pack(side="left", padx=(4, 16))
+        units_box.bind("<<ComboboxSelected>>", lambda _e: self._units_changed())
+        ttk.Label(top, text="collision").pack(side="left")
+        self.collision_var = tk.StringVar(value=collision)
+        for value, text in (("wrap", "adult wrap"), ("forward", "child forward projection")):
+            ttk.Radiobutton(top, text=text, value=value, variable=self.collision_var,
+                            command=self._collision_changed).pack(side="left", padx=4)
+
+        for row, name in enumerate(FIELDS, start=1):
+            ttk.Label(frame, text=self.form.label_of(name)).grid(row=row, column=0, sticky="w")
+            var = tk.StringVar(value="")
+            entry = tk.Entry(frame, textvariable=var, width=12)
+            entry.grid(row=row, column=1, sticky="w", padx=4, pady=1)
+            unit = ttk.Label(frame, text=self.form.unit_of(name), width=6)
+            unit.grid(row=row, column=2, sticky="w")
+            hint = ttk.Label(frame, text="", wraplength=380)
+            hint.grid(row=row, column=3, sticky="w")
+            var.trace_add("write", lambda *_a, n=name: self._edited(n))
+            self.vars[name], self.entries[name] = var, entry
+            self.unit_labels[name], self.hint_labels[name] = unit, hint
+        self._normal_bg = self.entries["throw"].cget("background")
+
+        out = ttk.LabelFrame(frame, text="result", padding=8)
+        out.grid(row=len(FIELDS) + 1, column=0, columnspan=4, sticky="nsew", pady=(10, 0))
+        self.speed_var = tk.StringVar(value="")
+        ttk.Label(out, textvariable=self.speed_var, font=("TkDefaultFont", 16, "bold")).grid(
+            row=0, column=0, columnspan=3, sticky="w"
+        )
+        self.row_vars = []
+        for i in range(10):
+            cells = [tk.StringVar(value="") for _ in range(3)]
+            for j, var in enumerate(cells):
+                ttk.Label(out, textvariable=var).grid(row=i + 1, column=j, sticky="w", padx=4)
+            self.row_vars.append(cells)
+        self.status_var = tk.StringVar(value="")
+        ttk.Label(out, textvariable=self.status_var, foreground=_ERROR_FG, wraplength=640).grid(
+            row=11, column=0, columnspan=3, sticky="w", pady=(6, 0)
+        )
+        self.entries["throw"].focus_set()
+        self.refresh()
+
+    # -- events -------------------------------------------------------------------------
+    def _edited(self, name: str) -> None:
+        if self._updating:
+            return
+        self.form.set(name, self.vars[name].get())
+        self.refresh()
+
+    def _units_changed(self) -> None:
+        self.form.set_units(self.units_var.get())
+        self._updating = True
+        try:
+            for name in FIELDS:
+                self.vars[name].set(self.form.texts[name])
+                self.unit_labels[name].configure(text=self.form.unit_of(name))
+        finally:
+            self._updating = False
+        self.refresh()
+
+    def _collision_changed(self) -> None:
+        self.form.set_collision(self.collision_var.get())
+        self.refresh()
+
+    def close(self) -> None:
+        self.root.destroy()
+
+    # -- display ------------------------------------------------------------------------
+    def refresh(self):
+        """Evaluate the form and show the result; returns the :class:`FormResult`."""
+        result = self.form.evaluate()
+        for name in FIELDS:
+            error = result.errors.get(name)
+            self.entries[name].configure(background=_BAD if error else self._normal_bg)
+            hint = self.hint_labels[name]
+            if error:
+                hint.configure(text=error, foreground=_ERROR_FG)
+            else:
+                hint.configure(text=self.form.preset_hint(name), foreground="")
+        self.speed_var.set(result.speed_text and f"v_c0 = {result.speed_text}")
+        for i, cells in enumerate(self.row_vars):
+            row = result.rows[i] if i < len(result.rows) else ("", "", "")
+            for var, text in zip(cells, row, strict=True):
+                var.set(text)
+        self.status_var.set(result.status)
+        self.root.title(self.form.title(result))
+        self.result = result
+        return result
+
+
+def run(units: str = "km/h") -> int:
+    """Open the window and wait until it is closed; returns the exit status."""
+    try:
+        root = tk.Tk()
+    except tk.TclError as exc:
+        import sys
+
+        sys.stderr.write(f"pedthrow window: error: cannot open the window ({exc})\n")
+        return 2
+    CalculatorWindow(root, units=units)
+    root.mainloop()
+    return 0
