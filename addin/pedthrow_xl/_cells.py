@@ -72,7 +72,7 @@ def num_error(reason: str) -> ExcelError:
     return ExcelError("#NUM!", reason)
 
 
-@dataclass
+@dataclass(slots=True)
 class Cells:
     """One argument's verdict: a single value (``shape is None``) or a 2-D block.
 
@@ -165,6 +165,10 @@ _FAST_NUMBER_TYPES = (float, int)
 
 def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Cells:
     """The :class:`Cells` verdict of one UDF argument (``choices`` for text arguments)."""
+    if value is None:
+        return Cells(None, "" if choices else np.nan, True, None)
+    if type(value) is float and choices is None:
+        return Cells(None, value, False, None)
     rows = _rows(value)
     if isinstance(rows, ExcelError):
         return Cells(None, np.nan, False, ExcelError(rows, f"{name}: {rows.reason}"))

@@ -26,6 +26,9 @@ UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
 """Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
 
 _DEFAULT_UNITS = "m/s"
+_TOO_LARGE = num_error(
+    "the result is beyond the range of floating-point numbers (an input is too large)"
+)
 
 
 @dataclass(frozen=True)
@@ -83,28 +86,55 @@ class Udf:
         cells = [read_argument(a, p.name, p.choices) for a, p in zip(args, self.params,
                                                                       strict=True)]
         shape, cells = broadcast(cells)
-        n = 1 if shape is None else shape[0] * shape[1]
+        if shape is None:
+            return self._evaluate_single(cells)
+        n = shape[0] * shape[1]
         flat = [_flatten(c, n) for c in cells]
         errors = np.full(n, None, dtype=object)
         for p, c in zip(self.params, flat, strict=True):
             _merge_errors(errors, c.error)
             if p.required and c.empty is not False:
-                missing = value_error(f"{p.name}: the cell is empty (a number is required)")
                 where = np.broadcast_to(np.asarray(c.empty), (n,)) & _usable(errors)
-                errors[where] = missing
+                errors[where] = self._missing(p)
         values = np.full((n, len(self.outputs)), np.nan)
         usable = _usable(errors)
         if usable.any():
-            codes = self._group_codes(flat, n)
+            codes = self._group_codes(flat)
             if codes is None:
-                self._run(flat, values, errors, np.flatnonzero(usable) if not usable.all()
-                          else slice(None), n)
+                groups = [slice(None) if usable.all() else np.flatnonzero(usable)]
             else:
-                for code in np.unique(codes[usable]):
-                    self._run(flat, values, errors, np.flatnonzero(usable & (codes == code)), n)
+                groups = [np.flatnonzero(usable & (codes == code))
+                          for code in np.unique(codes[usable])]
+            for index in groups:
+                self._run_group(flat, values, errors, index, n)
         return Result(shape, values, errors)
 
-    def _group_codes(self, flat: list[Cells], n: int):
+    def _evaluate_single(self, cells: list[Cells]) -> Result:
+        """Every argument a single value: the same steps without per-cell arrays."""
+        error = next((c.error for c in cells if c.error is not None), None)
+        if error is None:
+            error = next((self._missing(p) for p, c in zip(self.params, cells, strict=True)
+                          if p.required and c.empty), None)
+        values = np.full((1, len(self.outputs)), np.nan)
+        if error is None:
+            kwargs, units = self._core_arguments(cells, 0, None)
+            try:
+                columns, reason = self._call_core(kwargs, units)
+            except ValueError as exc:
+                error = num_error(self._explain(str(exc), units))
+            else:
+                values[0] = [column.item() for column in columns]
+                reason = str(reason.item() if hasattr(reason, "item") else reason)
+                if reason:
+                    error = num_error(self._explain(reason, units))
+                elif not np.isfinite(values).all():
+                    error = _TOO_LARGE
+        return Result(None, values, [error])
+
+    def _missing(self, p: Param) -> ExcelError:
+        return value_error(f"{p.name}: the cell is empty (a number is required)")
+
+    def _group_codes(self, flat: list[Cells]):
         """An integer per cell that differs wherever the core call must differ (another text
         value, or an empty cell where another cell of the range has a number); None when
         every cell can go to one call."""
@@ -122,15 +152,16 @@ class Udf:
             codes = component if codes is None else codes * width + component
         return codes
 
-    def _run(self, flat, values, errors, index, n):
-        first = 0 if isinstance(index, slice) else index[0]
+    def _core_arguments(self, cells: list[Cells], first: int, index):
+        """The core's keyword arguments in SI for the cells ``index`` (all sharing the text
+        values and empty cells of cell ``first``), and the units they were given in."""
         units = _DEFAULT_UNITS
-        for p, c in zip(self.params, flat, strict=True):
+        for p, c in zip(self.params, cells, strict=True):
             if p.core is None:  # the units argument: one text per core call
                 units = (c.value if c.single else c.value[first]) or _DEFAULT_UNITS
         system = UNIT_SYSTEMS[units]
         kwargs = {}
-        for p, c in zip(self.params, flat, strict=True):
+        for p, c in zip(self.params, cells, strict=True):
             empty = c.empty if isinstance(c.empty, bool) else bool(c.empty[first])
             if p.core is None or (empty and p.default is None):
                 continue  # an empty cell: the core's own default
@@ -141,21 +172,33 @@ class Udf:
             else:
                 number = c.value if c.single else c.value[index]
                 kwargs[p.core] = number if p.unit is None else to_si(number, system[p.unit])
+        return kwargs, units
+
+    def _call_core(self, kwargs: dict, units: str):
+        """(output columns converted to ``units``, reasons) of one core call."""
+        with np.errstate(all="ignore"):
+            value, reason = self.core(**kwargs, errors="report")
+            system = UNIT_SYSTEMS[units]
+            columns = [_from_si(np.asarray(column, dtype=float), kind, system)
+                       for kind, column in zip(self.outputs, self.pick(value), strict=True)]
+        return columns, reason
+
+    def _run_group(self, flat, values, errors, index, n):
+        first = 0 if isinstance(index, slice) else index[0]
+        kwargs, units = self._core_arguments(flat, first, index)
         try:
-            with np.errstate(all="ignore"):
-                value, reason = self.core(**kwargs, errors="report")
+            columns, reason = self._call_core(kwargs, units)
         except ValueError as exc:
             cells = range(n)[index] if isinstance(index, slice) else index
             if len(cells) > 1:  # a whole-call refusal: find the cells it belongs to
                 for i in cells:
-                    self._run(flat, values, errors, np.array([i]), n)
+                    self._run_group(flat, values, errors, np.array([i]), n)
                 return
             errors[cells[0]] = num_error(self._explain(str(exc), units))
             return
         size = n if isinstance(index, slice) else len(index)
-        for j, (kind, column) in enumerate(zip(self.outputs, self.pick(value), strict=True)):
-            converted = _from_si(np.asarray(column, dtype=float), kind, system)
-            values[index, j] = np.broadcast_to(converted, (size,))
+        for j, column in enumerate(columns):
+            values[index, j] = np.broadcast_to(column, (size,))
         reason = np.broadcast_to(np.asarray(reason, dtype=str), (size,))
         bad = reason != ""
         finite = np.isfinite(values[index]).all(axis=1)
@@ -164,9 +207,7 @@ class Udf:
             for i, why in zip(positions[bad], reason[bad], strict=True):
                 errors[i] = num_error(self._explain(why, units))
             for i in positions[~finite & ~bad]:
-                errors[i] = num_error(
-                    "the result is beyond the range of floating-point numbers (input too large)"
-                )
+                errors[i] = _TOO_LARGE
 
     def _explain(self, reason: str, units: str) -> str:
         """The core's reason with the Excel argument name in front of the core's symbol."""

@@ -122,13 +122,15 @@ def excel_function(name: str, description: str, core, params: tuple[Param, ...],
                           default=inspect.Parameter.empty if p.required else None)
         for p in params
     ])
-    count = len(params)
+    count, required = len(params), sum(p.required for p in params)
 
     def function(*args, **kwargs):
-        if kwargs or len(args) != count:
+        if kwargs or not required <= len(args) <= count:
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
             args = bound.args
+        elif len(args) < count:  # omitted trailing arguments, as Excel omits them
+            args = args + (None,) * (count - len(args))
         return udf.to_excel(udf.evaluate(args))
 
     function.__name__ = function.__qualname__ = name
