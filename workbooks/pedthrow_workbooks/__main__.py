@@ -1,0 +1,29 @@
+"""``python -m pedthrow_workbooks DIR``: write the template workbooks into DIR."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import write_workbooks
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m pedthrow_workbooks",
+        description="Write the pedthrow template workbooks (.xlsx) into DIR.",
+    )
+    parser.add_argument("directory", metavar="DIR", help="folder to write into (created)")
+    args = parser.parse_args(argv)
+    try:
+        paths = write_workbooks(args.directory)
+    except OSError as exc:
+        print(f"pedthrow_workbooks: cannot write to {args.directory}: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
