@@ -228,6 +228,8 @@ def _trough_notes(names, cov) -> list[str]:
     sd = np.sqrt(np.diag(cov))
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
+            if not sd[i] * sd[j] > 0:
+                continue
             r = cov[i, j] / (sd[i] * sd[j])
             if math.isfinite(r) and abs(r) > _TROUGH_CORRELATION:
                 notes.append(
@@ -419,11 +421,14 @@ def fit_throw_model(
         )
         if best is None or res.cost < best.cost:
             best = res
-    x = best.x
+    x = best.x.copy()
+    tol = 1e-7 * (hi - lo)
+    at_low = (best.active_mask < 0) | (x - lo <= tol)
+    at_high = (best.active_mask > 0) | (hi - x <= tol)
+    x = np.where(at_low, lo, np.where(at_high, hi, x))  # exactly on the bound it sits at
+    at_bound = at_low | at_high
     r = residual(x)
     Q = float(np.sum(r * r))
-    tol = 1e-7 * (hi - lo)
-    at_bound = (best.active_mask != 0) | (x - lo <= tol) | (hi - x <= tol)
     J = _central_jacobian(residual, x, lo, hi)
     cov, s2, notes = _covariance(J, Q, n, np.ones(p, bool))
     cov_cond, _, notes_cond = _covariance(J, Q, n, ~at_bound)
@@ -660,10 +665,13 @@ def fit_reconstruction(
         if best is None or res.cost < best.cost:
             best = res
     A, B = (float(x) for x in best.x)
-    r = residual(best.x)
+    if best.active_mask[1] != 0:
+        B = b_lo if best.active_mask[1] < 0 else b_hi  # exactly on the bound it sits at
+    x = np.array([A, B])
+    r = residual(x)
     Q = float(np.sum(r * r))
     at_bound = np.array([False, best.active_mask[1] != 0])
-    J = jac(best.x)
+    J = jac(x)
     cov, s2, notes = _covariance(J, Q, n, ~at_bound)
     below = int(np.count_nonzero(s < B))
     if at_bound[1]:
