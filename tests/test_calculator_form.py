@@ -1,0 +1,136 @@
+"""The desktop window's logic without a display (pedthrow_calc.form): the speed follows each
+edit, every invalid field is marked at the field, and nothing raises."""
+
+from __future__ import annotations
+
+import pedthrow as pt
+import pytest
+from pedthrow.units import from_si, to_si
+from pedthrow_calc.form import FIELDS, CalculatorForm
+
+
+def test_empty_form_asks_for_the_throw():
+    form = CalculatorForm(units="km/h")
+    result = form.evaluate()
+    assert not result.ok and result.errors == {}
+    assert "throw distance" in result.status
+    assert form.title(result) == "pedthrow: impact speed from throw distance"
+
+
+def test_speed_equals_the_core_as_the_user_types():
+    form = CalculatorForm(units="km/h")
+    for text, throw in (("1", 1.0), ("18", 18.0), ("18.", 18.0), ("18.78", 18.78)):
+        form.set("throw", text)
+        result = form.evaluate()
+        assert result.ok
+        assert result.case.speed == from_si(pt.vehicle_speed(throw), "km/h")
+    assert result.speed_text == "55.6 km/h"  # README worked example
+    assert form.title(result) == "pedthrow: 55.6 km/h from 18.78 m"
+    labels = [row[0] for row in result.rows]
+    assert any("Happer" in label for label in labels)
+    assert any("Searle, minimum" in label for label in labels)
+    happer = next(row for row in result.rows if "Happer" in row[0])
+    assert happer[1] == "52.5 km/h"  # Eq 12, Happer et al.
+
+
+def test_decimal_comma_is_read_as_a_point():
+    form = CalculatorForm(units="km/h")
+    form.set("throw", "18,78")
+    assert form.evaluate().speed_text == "55.6 km/h"
+
+
+def test_parameters_reach_the_core():
+    form = CalculatorForm(units="m/s")
+    form.set("throw", "20")
+    for name, text in (("theta", "10"), ("phi", "-3"), ("h", "0.9"), ("f_p", "0.8"),
+                       ("mu", "0.7"), ("alpha", "1.1"), ("m_c", "1500"), ("m_p", "80"),
+                       ("x_L", "1")):
+        form.set(name, text)
+    result = form.evaluate()
+    assert result.case.speed == pt.vehicle_speed(20.0, theta=10.0, phi=-3.0, h=0.9, f_p=0.8,
+                                                 mu=0.7, alpha=1.1, m_c=1500.0, m_p=80.0,
+                                                 x_L=1.0)
+
+
+@pytest.mark.parametrize(
+    "name, text, words",
+    [
+        ("theta", "95", "-90 < value < 90 deg"),
+        ("theta", "abc", "-90 < value < 90"),
+        ("h", "-1", ">= 0 m"),
+        ("f_p", "0", "> 0"),
+        ("mu", "-1", ">= 0"),
+        ("alpha", "0", "> 0"),
+        ("m_c", "0", "> 0 kg"),
+        ("m_p", "x", "> 0 kg"),
+        ("x_L", "-0.5", ">= 0 m"),
+        ("throw", "1e999", "finite"),
+    ],
+)
+def test_invalid_field_is_marked_at_the_field(name, text, words):
+    form = CalculatorForm(units="km/h")
+    form.set("throw", "18.78")
+    form.set(name, text)
+    result = form.evaluate()
+    assert not result.ok
+    assert set(result.errors) == {name}
+    assert words in result.errors[name]
+
+
+def test_every_invalid_field_is_marked_not_only_the_first():
+    form = CalculatorForm()
+    form.set("throw", "abc")
+    form.set("theta", "100")
+    form.set("m_p", "-1")
+    result = form.evaluate()
+    assert set(result.errors) == {"throw", "theta", "m_p"}
+    assert result.status == "correct the marked fields"
+
+
+def test_cross_field_errors_mark_the_fields_they_concern():
+    form = CalculatorForm()
+    form.set("throw", "18.78")
+    form.set("phi", "40")  # tan 40 deg = 0.84 > f_p = 0.74: the body never rests
+    result = form.evaluate()
+    assert set(result.errors) == {"f_p", "phi"}
+    form.set("phi", "")
+    form.set("throw", "0.2")  # below the model's minimum throw (0.5 m: x_L at v = 0)
+    result = form.evaluate()
+    assert set(result.errors) == {"throw"} and "0.5 m" in result.errors["throw"]
+
+
+def test_changing_units_converts_what_is_typed():
+    form = CalculatorForm(units="km/h")
+    form.set("throw", "18.78")
+    form.set("m_p", "80")
+    form.set("theta", "7")
+    before = form.evaluate().case.speed_si
+    form.set_units("mph")
+    assert form.texts["throw"] == f"{18.78 / 0.3048:.6g}" and form.texts["theta"] == "7"
+    assert form.texts["m_p"] == f"{80 / 0.45359237:.6g}"
+    result = form.evaluate()
+    assert form.unit_of("throw") == "ft" and form.unit_of("m_p") == "lb"
+    # The text keeps 6 significant figures: the speed may move by that rounding, no more.
+    assert result.case.speed_si == pytest.approx(before, rel=1e-5)
+    assert result.case.speed == from_si(
+        pt.vehicle_speed(to_si(float(form.texts["throw"]), "ft"), theta=7.0,
+                         m_p=to_si(float(form.texts["m_p"]), "lb")),
+        "mph",
+    )
+
+
+def test_collision_preset_and_hints():
+    form = CalculatorForm(units="m/s")
+    assert form.preset_hint("h") == "preset 1.00 m"
+    assert "Fig 3" in form.preset_hint("x_L")
+    assert form.preset_hint("mu") == "preset: = f_p"
+    form.set_collision("forward")
+    assert form.preset_hint("h") == "preset 0.40 m" and form.preset_hint("x_L") == "preset 0.00 m"
+    form.set("throw", "7")
+    assert form.evaluate().case.speed == pt.vehicle_speed(7.0, collision="forward")
+    with pytest.raises(ValueError):
+        form.set_collision("side")
+
+
+def test_fields_are_the_model_parameters_but_g():
+    assert FIELDS == ("throw", "theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "m_p", "x_L")

@@ -1,0 +1,170 @@
+"""The real Tk window under Xvfb: it maps, the speed follows what is typed, invalid input is
+marked at the field, Escape closes it. Skipped only when Xvfb/xdotool are missing and the
+environment variable CI is not set (in CI a missing Xvfb is a failure).
+
+``xvfb_display`` and ``drive_window`` are also used by tests/test_binary.py.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import pytest
+
+EXPECTED_TITLE = "pedthrow: 55.6 km/h from 18.78 m"  # README worked example, km/h window
+EMPTY_TITLE = "pedthrow: impact speed from throw distance"
+
+
+def _require(*tools: str) -> None:
+    missing = [t for t in tools if shutil.which(t) is None]
+    if missing:
+        message = f"needs {', '.join(missing)} (Debian: xvfb, xdotool; see scripts/setup)"
+        if os.environ.get("CI"):
+            pytest.fail(message)
+        pytest.skip(message)
+
+
+@contextlib.contextmanager
+def _xvfb():
+    """Start Xvfb on a free display number; yield ':N'."""
+    for number in range(90, 400):
+        if os.path.exists(f"/tmp/.X{number}-lock") or os.path.exists(f"/tmp/.X11-unix/X{number}"):
+            continue
+        proc = subprocess.Popen(
+            ["Xvfb", f":{number}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and proc.poll() is None:
+            if os.path.exists(f"/tmp/.X11-unix/X{number}"):
+                break
+            time.sleep(0.05)
+        if proc.poll() is not None:  # lost a race for the number: try the next
+            continue
+        try:
+            yield f":{number}"
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+        return
+    pytest.fail("no free X display number for Xvfb")
+
+
+@pytest.fixture(scope="module")
+def xvfb_display():
+    _require("Xvfb", "xdotool")
+    with _xvfb() as display:
+        yield display
+
+
+def _xdotool(display: str, *args: str, timeout: float = 20.0) -> str:
+    done = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, "DISPLAY": display})
+    return done.stdout.strip()
+
+
+def _wait_for_title(display: str, window: str, predicate, timeout: float = 15.0) -> str:
+    deadline = time.monotonic() + timeout
+    title = ""
+    while time.monotonic() < deadline:
+        title = _xdotool(display, "getwindowname", window)
+        if predicate(title):
+            return title
+        time.sleep(0.1)
+    return title
+
+
+def drive_window(command: list[str], display: str) -> dict:
+    """Start the window with ``command``, type a throw with xdotool, read the title bar
+    (which carries the answer), close it with Escape; return what was seen."""
+    env = {**os.environ, "DISPLAY": display}
+    proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    seen: dict = {}
+    try:
+        deadline = time.monotonic() + 30
+        window = ""
+        while time.monotonic() < deadline and proc.poll() is None and not window:
+            window = _xdotool(display, "search", "--onlyvisible", "--name", "^pedthrow")
+            window = window.splitlines()[0] if window else ""
+            if not window:
+                time.sleep(0.1)
+        seen["mapped"] = bool(window)
+        if not window:
+            return seen
+        seen["first_title"] = _wait_for_title(display, window, lambda t: t == EMPTY_TITLE)
+        _xdotool(display, "windowfocus", "--sync", window)
+        _xdotool(display, "type", "--delay", "30", "18.78")
+        seen["title"] = _wait_for_title(display, window, lambda t: t == EXPECTED_TITLE)
+        _xdotool(display, "type", "--delay", "30", "x")  # "18.78x": invalid, no answer
+        seen["invalid_title"] = _wait_for_title(display, window, lambda t: t == EMPTY_TITLE)
+        _xdotool(display, "key", "Escape")
+        try:
+            seen["returncode"] = proc.wait(15)
+        except subprocess.TimeoutExpired:
+            seen["returncode"] = None
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        out, err = proc.communicate(timeout=10)
+        seen["stderr"] = err
+    return seen
+
+
+def test_window_under_xvfb_types_and_closes(xvfb_display):
+    seen = drive_window([sys.executable, "-m", "pedthrow", "window", "--units", "km/h"],
+                        xvfb_display)
+    assert seen["mapped"], seen
+    assert seen["first_title"] == EMPTY_TITLE
+    assert seen["title"] == EXPECTED_TITLE, seen
+    assert seen["invalid_title"] == EMPTY_TITLE, seen
+    assert seen["returncode"] == 0, seen
+    assert "Traceback" not in seen["stderr"]
+
+
+def test_window_widgets_in_process(xvfb_display):
+    """The real widgets: an edit in the entry reaches the result labels and marks errors."""
+    tk = pytest.importorskip("tkinter")
+    import pedthrow as pt
+    from pedthrow.units import from_si
+    from pedthrow_calc import gui
+
+    root = tk.Tk(screenName=xvfb_display)
+    try:
+        window = gui.CalculatorWindow(root, units="km/h")
+        root.update()
+        assert root.winfo_viewable()
+        window.entries["throw"].insert(0, "18.78")
+        root.update()
+        assert root.title() == EXPECTED_TITLE
+        assert window.speed_var.get() == "v_c0 = 55.6 km/h"
+        assert window.result.case.speed == from_si(pt.vehicle_speed(18.78), "km/h")
+        normal = window.entries["theta"].cget("background")
+        window.entries["theta"].insert(0, "95")
+        root.update()
+        assert window.entries["theta"].cget("background") == gui._BAD
+        assert "-90 < value < 90" in window.hint_labels["theta"].cget("text")
+        assert window.speed_var.get() == ""  # no answer while a field is invalid
+        window.entries["theta"].delete(0, "end")
+        root.update()
+        assert window.entries["theta"].cget("background") == normal
+        assert root.title() == EXPECTED_TITLE
+        window.units_var.set("mph")
+        window._units_changed()
+        root.update()
+        assert window.unit_labels["throw"].cget("text") == "ft"
+        assert window.vars["throw"].get() == f"{18.78 / 0.3048:.6g}"
+        assert window.speed_var.get() == "v_c0 = 34.6 mph"
+        window.collision_var.set("forward")
+        window._collision_changed()
+        assert window.result.case.collision == "forward"
+    finally:
+        root.destroy()
