@@ -256,6 +256,8 @@ def test_auto_truncation_limit_is_the_documented_one():
         ({"percentiles": ()}, "percentiles"),
         ({"percentiles": "abc"}, "percentiles"),
         ({"collision": "fender"}, "collision"),
+        ({"h": np.array([1.0, 0.9])}, "h must be one number or a distribution"),
+        ({"f_p": True}, "f_p must be one number"),
     ],
 )
 def test_bad_spreads_and_arguments_raise(kwargs, match):

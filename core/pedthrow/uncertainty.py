@@ -455,6 +455,14 @@ def _split(s_p, given: dict):
             _check_distribution(name, value)
             spreads[name] = value
             nominal[name] = value.nominal
+        elif value is None or (name == "x_L" and isinstance(value, BilinearXL)):
+            nominal[name] = value
+        elif isinstance(value, bool) or not np.isscalar(value):
+            raise ValueError(
+                f"{name} must be one number or a distribution (Normal, TruncatedNormal, "
+                f"Uniform) for a speed range, got {type(value).__name__}; run one range per "
+                "case"
+            )
         else:
             nominal[name] = value
     return nominal, spreads
