@@ -266,8 +266,10 @@ PEDTHROW_VERSION = _register(PEDTHROW_VERSION, {})
 def THROW_DETAILS_HEADER(units=None):
     """Column headers of THROW_DETAILS, with the units of units: one row of six texts."""
     verdict = read_argument(units, "units", UNIT_CHOICES)
-    if not verdict.single or verdict.error is not None:
-        return verdict.error or value_error("units: one cell, not a range")
+    if not verdict.single:
+        return value_error("units: one cell, not a range")
+    if verdict.error is not None:
+        return verdict.error
     system = UNIT_SYSTEMS[verdict.value or "m/s"]
     length, speed = system["length"], system["speed"]
     return [["t_R [s]", f"R [{length}]", f"s [{length}]", f"x_L [{length}]",
