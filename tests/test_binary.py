@@ -1,0 +1,95 @@
+"""The frozen calculator, dist/pedthrow/pedthrow (built by `bash build/build.sh`): its answers
+are the core's, bad input exits 2 with one line, the window starts under Xvfb.
+
+Without the binary these tests skip, unless the environment variable CI is set: then the
+binary must exist (scripts/test builds it before pytest).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pedthrow as pt
+import pytest
+from pedthrow.units import from_si, to_si
+from test_calculator_window import EMPTY_TITLE, EXPECTED_TITLE, drive_window, xvfb_display
+
+BINARY = Path(__file__).resolve().parents[1] / "dist" / "pedthrow" / "pedthrow"
+
+__all__ = ["xvfb_display"]  # the fixture, imported for the window test below
+
+
+@pytest.fixture(scope="module")
+def binary() -> Path:
+    if not BINARY.is_file():
+        message = f"{BINARY} not built: run `bash build/build.sh`"
+        if os.environ.get("CI"):
+            pytest.fail(message)
+        pytest.skip(message)
+    return BINARY
+
+
+def run(binary, *args, timeout=60):
+    return subprocess.run([str(binary), *args], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_binary_speed_json_equals_the_core(binary):
+    done = run(binary, "speed", "18.78", "--json")
+    assert done.returncode == 0, done.stderr
+    data = json.loads(done.stdout)
+    assert data["vehicle_speed"] == pt.vehicle_speed(18.78)  # same core, same floats
+    assert data["pedthrow_version"] == pt.__version__
+
+
+def test_binary_speed_json_with_units_and_parameters(binary):
+    done = run(binary, "speed", "61.6", "--units", "mph", "--phi", "-2", "--f-p", "0.8",
+               "--collision", "forward", "--json")
+    assert done.returncode == 0, done.stderr
+    expected = pt.vehicle_speed(to_si(61.6, "ft"), phi=-2.0, f_p=0.8, collision="forward")
+    assert json.loads(done.stdout)["vehicle_speed"] == from_si(expected, "mph")
+
+
+def test_binary_throw_and_worked_example(binary):
+    done = run(binary, "throw", "50", "--units", "km/h", "--json")
+    assert json.loads(done.stdout)["throw_distance"] == pt.throw_distance(to_si(50.0, "km/h"))
+    done = run(binary)
+    assert done.returncode == 0 and "55.6 km/h" in done.stdout  # README worked example
+
+
+@pytest.mark.parametrize(
+    "args, word",
+    [
+        (["speed", "18", "--theta", "95"], "--theta"),
+        (["speed", "0.2"], "THROW"),
+        (["speed", "18", "--phi", "40"], "--f-p/--phi"),
+        (["speed", "18", "--units", "kph"], "--units"),
+        (["speed"], "THROW"),
+    ],
+)
+def test_binary_bad_input_exits_2_with_one_line(binary, args, word):
+    done = run(binary, *args)
+    assert done.returncode == 2
+    assert done.stdout == ""
+    assert len(done.stderr.splitlines()) == 1 and word in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def test_binary_png_figure(binary, tmp_path):
+    target = tmp_path / "case.png"
+    done = run(binary, "speed", "18.78", "--png", str(target))
+    if done.returncode == 2 and "matplotlib" in done.stderr:
+        pytest.skip("built without matplotlib (build.sh: PEDTHROW_NO_FIGURE)")
+    assert done.returncode == 0, done.stderr
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_binary_window_starts_under_xvfb(binary, xvfb_display):
+    seen = drive_window([str(binary), "window", "--units", "km/h"], xvfb_display)
+    assert seen["mapped"], seen
+    assert seen["first_title"] == EMPTY_TITLE
+    assert seen["title"] == EXPECTED_TITLE, seen
+    assert seen["returncode"] == 0, seen
