@@ -398,9 +398,17 @@ def fit_throw_model(
         )
     box = _fit_bounds(fit, bounds)
     fixed = {k: val for k, val in given.items() if k not in fit}
-    # Validate the fixed parameters (and the collision) once, before the search.
-    throw_distance(v, collision=collision, **{k: val for k, val in fixed.items()},
-                   **{name: 0.5 * (lo + hi) for name, (lo, hi) in zip(fit, box, strict=True)})
+    # Validate the fixed parameters with the fitted ones at every corner of the box, before
+    # the search: e.g. a fixed grade that the bounded f_p cannot rest on (f_p <= tan|phi|).
+    middle = {name: 0.5 * (lo + hi) for name, (lo, hi) in zip(fit, box, strict=True)}
+    throw_distance(v, collision=collision, **fixed, **middle)  # the fixed ones alone
+    corners = np.array(np.meshgrid(*box, indexing="ij")).reshape(p, -1)
+    try:
+        throw_distance(v[:, None], collision=collision, **fixed,
+                       **{name: corners[i][None, :] for i, name in enumerate(fit)})
+    except ValueError as exc:
+        raise ValueError(f"{exc} (with the fitted parameters inside their bounds "
+                         f"{dict(zip(fit, box, strict=True))})") from None
 
     def model(x) -> np.ndarray:
         params = dict(fixed)
