@@ -306,6 +306,12 @@ def test_fit_test_data_runs_the_three_fits():
     assert r.model.parameters == ("f_p", "alpha")
     assert r.reconstruction.drag_factor.h == 0.4 and r.reconstruction.drag_factor.x_L == 0.0
     assert r.index.f_eq == pytest.approx(pt.fit_feq(v, s).f_eq)
+    row = r.summary()
+    assert list(row)[:7] == ["n", "f_p", "se_f_p", "f_p_at_bound", "alpha", "se_alpha",
+                             "alpha_at_bound"]
+    assert row["n"] == 20.0 and row["alpha"] == r.model.value("alpha")
+    assert row["B"] == r.reconstruction.B and row["f_eq"] == r.index.f_eq
+    assert all(isinstance(x, float) for x in row.values())
 
 
 # --- bad input --------------------------------------------------------------------------------

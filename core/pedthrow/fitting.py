@@ -770,6 +770,35 @@ class TestDataFit(NamedTuple):
     reconstruction: ReconstructionFit
     index: FeqFit
 
+    def summary(self) -> dict:
+        """The figures of a Table 2 and a Table 3 row as one flat, ordered dict of numbers
+        (for a worksheet row or a CLI table). Units: m/s for speeds, m for throws and
+        throw residuals, m/s for Eq 23's speed residuals, sqrt(m)/s for A, deg for theta.
+
+        Keys: n; each fitted parameter and ``se_<name>`` (the standard error ignoring the
+        bounds) and ``<name>_at_bound`` (1.0/0.0); ``A_model``, ``B_model`` (Eqs 18, 16 from
+        the fit); ``mean_model``, ``sd_model`` (Eq 22 residuals); ``f_eq``, ``se_f_eq``,
+        ``mean_index``, ``sd_index`` (Eq 13); ``A``, ``se_A``, ``B``, ``se_B``,
+        ``mean_reconstruction``, ``sd_reconstruction`` (Eq 23); ``f_p_eq24`` and
+        ``f_p_eq24_physical`` (1.0/0.0, Eq 24).
+        """
+        m, r, i = self
+        out = {"n": float(m.n)}
+        for name, value, se, pinned in zip(m.parameters, m.values, m.standard_errors,
+                                           m.at_bound, strict=True):
+            out[name] = float(value)
+            out[f"se_{name}"] = float(se)
+            out[f"{name}_at_bound"] = float(bool(pinned))
+        out.update(
+            A_model=m.A, B_model=m.B, mean_model=m.statistics.mean, sd_model=m.statistics.sd,
+            f_eq=i.f_eq, se_f_eq=i.standard_error, mean_index=i.statistics.mean,
+            sd_index=i.statistics.sd,
+            A=r.A, se_A=float(r.standard_errors[0]), B=r.B, se_B=float(r.standard_errors[1]),
+            mean_reconstruction=r.statistics.mean, sd_reconstruction=r.statistics.sd,
+            f_p_eq24=r.drag_factor.f_p, f_p_eq24_physical=float(r.drag_factor.physical),
+        )
+        return out
+
 
 TestDataFit.__test__ = False  # not a pytest test class despite its name
 
