@@ -53,6 +53,9 @@ def test_same_seed_same_range_and_other_seed_differs():
     c = pt.speed_range(S_P, **pt.FIG6_SPREADS, n=20_000, seed=43, sample=True)
     assert np.array_equal(a.sample, b.sample)
     assert a.speeds.tolist() == b.speeds.tolist()
+    # the draws behind the sample: solving them again gives the sample back
+    assert set(a.draws) == {"f_p", "theta"}
+    np.testing.assert_array_equal(pt.vehicle_speed(S_P, **a.draws), a.sample)
     assert not np.array_equal(a.sample, c.sample)
 
 

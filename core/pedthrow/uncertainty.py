@@ -437,6 +437,9 @@ class SpeedRange(NamedTuple):
     """The distribution of each random parameter, as text (``"N(0.8, 0.2)"``)."""
     sample: np.ndarray | None
     """The n sampled speeds [m/s], when asked for with ``sample=True``."""
+    draws: Mapping[str, np.ndarray] | None
+    """With ``sample=True``: the n draws of each random parameter (core units), paired
+    element by element with ``sample`` (for scatter plots of speed against a parameter)."""
 
 
 def _split(s_p, given: dict):
@@ -550,7 +553,7 @@ def speed_range(
     percentiles : sequence of float
         Percentiles to report, in [0, 100]. Default 5, 50, 95.
     sample : bool
-        Return the n sampled speeds too.
+        Return the n sampled speeds, and the parameter draws behind them, too.
 
     Returns
     -------
@@ -608,6 +611,7 @@ def speed_range(
         truncated=MappingProxyType(truncated),
         spreads=MappingProxyType({k: str(v) for k, v in spreads.items()}),
         sample=speeds if sample else None,
+        draws=MappingProxyType(drawn) if sample else None,
     )
 
 
