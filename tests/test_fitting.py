@@ -338,6 +338,8 @@ def test_fit_test_data_runs_the_three_fits():
         (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], fit=("g",)), "fit must name"),
         (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], f_p=0.7), "f_p is fitted"),
         (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], h=-1.0), "h must be"),
+        (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], h=np.ones(3)),
+         "h must be one number for the whole data set"),
         (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], collision="vault"), "collision"),
         (lambda: pt.fit_throw_model([8, 9, 10], [9, 11, 12], phi=36.0),
          r"tan\|phi\|.*inside their bounds"),

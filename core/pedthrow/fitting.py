@@ -388,6 +388,14 @@ def fit_throw_model(
         )
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
+    for name, value in given.items():
+        if value is not None and not isinstance(value, BilinearXL) and (
+            isinstance(value, bool) or not np.isscalar(value)
+        ):
+            raise ValueError(
+                f"{name} must be one number for the whole data set (got "
+                f"{type(value).__name__}): fit data sets with different fixed values separately"
+            )
     clash = [name for name in fit if given[name] is not None]
     if clash:
         raise ValueError(f"{', '.join(clash)} is fitted: do not also give it a fixed value")
