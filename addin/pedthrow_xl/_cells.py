@@ -20,6 +20,7 @@ array arithmetic (a single cell or a single row/column stretches, a shorter rang
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -150,17 +151,13 @@ def _rows(value):
         return value_error("an empty range")
     if not isinstance(value[0], (list, tuple)):
         value = [value]  # a 1-D list from a Python caller is one row, as in numpy
-    width = len(value[0])
-    if width == 0 or any(
-        not isinstance(row, (list, tuple)) or len(row) != width for row in value
-    ):
+    lengths = set(map(len, value)) if set(map(type, value)) <= {list, tuple} else {0}
+    if len(lengths) != 1 or 0 in lengths:
         return value_error("a range must be a rectangular 2-D list of cells")
-    if any(isinstance(cell, (list, tuple, np.ndarray)) for row in value for cell in row):
-        return value_error("a range must be a 2-D list of cells, not deeper")
     return value
 
 
-_FAST_NUMBER_TYPES = (float, int)
+_FAST_NUMBER_TYPES = {float, int}
 
 
 def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Cells:
@@ -177,8 +174,8 @@ def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Ce
             return Cells(None, *_number_verdict(value, name))
         return Cells(None, *_text_verdict(value, name, choices))
     shape = (len(rows), len(rows[0]))
-    flat = [cell for row in rows for cell in row]
-    if choices is None and all(type(c) in _FAST_NUMBER_TYPES for c in flat):
+    flat = list(itertools.chain.from_iterable(rows))
+    if choices is None and set(map(type, flat)) <= _FAST_NUMBER_TYPES:
         try:
             numbers = np.array(flat, dtype=float).reshape(shape)
         except OverflowError:
@@ -239,8 +236,7 @@ def broadcast(cells: list[Cells]) -> tuple[tuple[int, int] | None, list[Cells]]:
         errors = _stretch(c.error, shape, index)
         if missing.any():
             errors = np.full(shape, None, object) if errors is None else errors.copy()
-            usable = np.array([e is None for e in errors.flat]).reshape(shape)
-            errors[missing & usable] = _NOT_AVAILABLE
+            errors[missing & np.equal(errors, None)] = _NOT_AVAILABLE
         out.append(
             Cells(shape, _stretch(c.value, shape, index), _stretch(c.empty, shape, index),
                   errors)

@@ -26,6 +26,7 @@ UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
 """Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
 
 _DEFAULT_UNITS = "m/s"
+_SI = UNIT_SYSTEMS[_DEFAULT_UNITS]
 _TOO_LARGE = num_error(
     "the result is beyond the range of floating-point numbers (an input is too large)"
 )
@@ -221,36 +222,36 @@ class Udf:
 
     # -- presentation ------------------------------------------------------------------
     def to_excel(self, result: Result):
-        """Float / 2-D list of floats, booleans and Excel errors, as Excel receives it."""
-        return self._present(result, self._cell_values)
+        """Float / 2-D list of floats, booleans and Excel errors, as Excel receives it: one
+        cell per input cell for a single output, one row per input cell (row-major) for
+        several."""
+        errors = np.asarray(result.errors, dtype=object)
+        bad = ~_usable(errors)
+        if len(self.outputs) == 1:
+            column = result.values[:, 0]
+            if bad.any():
+                column = column.astype(object)
+                column[bad] = errors[bad]
+            if result.shape is None:
+                return column[0] if bad[0] else float(column[0])
+            return column.reshape(result.shape).tolist()
+        columns = [(result.values[:, j] != 0).tolist() if kind == "bool"
+                   else result.values[:, j].tolist() for j, kind in enumerate(self.outputs)]
+        rows = list(map(list, zip(*columns, strict=True)))
+        for i in np.flatnonzero(bad):
+            rows[i] = [errors[i]] * len(self.outputs)
+        return rows
 
     def to_reasons(self, result: Result):
-        """The same layout with ``""`` for a computed cell and the reason of an error."""
-        return self._present(result, lambda r: np.array(
-            [[("" if e is None else e.reason)] for e in r.errors], dtype=object))
-
-    def _cell_values(self, result: Result) -> np.ndarray:
-        if all(e is None for e in result.errors) and "bool" not in self.outputs:
-            return result.values
-        cells = result.values.astype(object)
-        for j, kind in enumerate(self.outputs):
-            if kind == "bool":
-                cells[:, j] = [bool(x) for x in result.values[:, j]]
-        for i, e in enumerate(result.errors):
-            if e is not None:
-                cells[i, :] = e
-        return cells
-
-    def _present(self, result: Result, cells_of: Callable):
-        cells = cells_of(result)
+        """The reason of each error cell, ``""`` where a cell is computed: one per input
+        cell, in the layout of a single-output call."""
+        reasons = np.array(["" if e is None else e.reason for e in result.errors],
+                           dtype=object)
         if result.shape is None:
-            if cells.shape[1] == 1:
-                cell = cells[0, 0]
-                return float(cell) if isinstance(cell, (float, np.floating)) else cell
-            return cells.tolist()
-        if cells.shape[1] == 1:
-            return cells.reshape(result.shape).tolist()
-        return cells.tolist()  # one row per input cell, row-major
+            return reasons[0]
+        if len(self.outputs) == 1:
+            return reasons.reshape(result.shape).tolist()
+        return reasons.reshape(-1, 1).tolist()
 
 
 def _flatten(c: Cells, n: int) -> Cells:
@@ -263,7 +264,7 @@ def _flatten(c: Cells, n: int) -> Cells:
 
 
 def _usable(errors: np.ndarray) -> np.ndarray:
-    return np.fromiter((e is None for e in errors), dtype=bool, count=len(errors))
+    return np.equal(errors, None).astype(bool, copy=False)
 
 
 def _merge_errors(errors: np.ndarray, new) -> None:
@@ -279,6 +280,8 @@ def _merge_errors(errors: np.ndarray, new) -> None:
 
 
 def _from_si(column: np.ndarray, kind: str, system: Mapping[str, str]) -> np.ndarray:
+    if system is _SI:
+        return column  # every factor is 1: dividing by it would change nothing
     if kind in ("speed", "length", "mass"):
         return np.asarray(from_si(column, system[kind]))
     if kind == "recon_a":  # v = A sqrt(s): A in speed per sqrt(length)

@@ -1,0 +1,98 @@
+"""Python-side cost of the Excel add-in's UDFs (issue 3). A script, not a timed test.
+
+    python benchmarks/bench_addin.py
+
+Two figures per function, the minimum over repeats (the machine's noise only adds):
+
+* the cost of a single-cell call beyond the core's own: the UDF called as Excel calls it
+  (floats and Nones) with the core replaced by a function that returns the core's result
+  for those arguments, computed once beforehand; so what remains is the add-in's reading,
+  unit conversion and error mapping. The whole call and the core call are printed too.
+* a 10,000-row column (a 2-D list of one-element rows, as xlwings passes a range) through
+  one call, against the core's time for the same numpy array.
+
+The machine may be shared: figures are minima over repeats, and the core's own times
+vary most. Targets (issue 3): <= 50 us beyond the core per single-cell call, <= 20 ms per 10,000-row
+column. What Excel and the COM bridge add on Windows is not measured here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import platform
+import timeit
+
+import numpy as np
+import pedthrow as pt
+from pedthrow_xl import udfs
+
+ROWS = 10_000
+
+
+def best(function, number, repeat=7):
+    return min(timeit.repeat(function, number=number, repeat=repeat)) / number
+
+
+def single_cell(name, excel_args, core_call):
+    """(whole UDF call, core call, UDF minus core via the stand-in), in seconds."""
+    function = udfs.EXCEL_FUNCTIONS[name]
+    udf = function.udf
+    result = core_call()
+    stand_in = dataclasses.replace(udf, core=lambda **kwargs: result)
+
+    def python_side():
+        return udf.to_excel(stand_in.evaluate(excel_args))
+
+    assert python_side() == function(*excel_args)  # the stand-in changes no number
+    return (best(lambda: function(*excel_args), 2000), best(core_call, 2000),
+            best(python_side, 5000))
+
+
+def main():
+    print(f"pedthrow {pt.__version__}, numpy {np.__version__}, Python "
+          f"{platform.python_version()}, {platform.machine()}")
+    blanks = [None] * 10
+    cases = [
+        ("THROW_DISTANCE", [12.0, *blanks, None],
+         lambda: pt.throw_distance(12.0, errors="report")),
+        ("THROW_DISTANCE", [43.2, "forward", 2.0, 0.5, 0.7, 1.2, -1.0, 0.0, 1400.0, 35.0, 0.7,
+                            "km/h"],
+         lambda: pt.throw_distance(pt.to_si(43.2, "km/h"), collision="forward", theta=2.0,
+                                   h=0.5, f_p=0.7, alpha=1.2, phi=-1.0, x_L=0.0, m_c=1400.0,
+                                   m_p=35.0, mu=0.7, errors="report")),
+        ("VEHICLE_SPEED", [18.78, *blanks, None],
+         lambda: pt.vehicle_speed(18.78, errors="report")),
+        ("THROW_DETAILS", [12.0, *blanks, None],
+         lambda: pt.throw_components(12.0, errors="report")),
+        ("FEQ", [13.9, 18.78, None], lambda: pt.feq(13.9, 18.78, errors="report")),
+        ("HILL_FP", [8.0, 4.0, None, None], lambda: pt.hill_fp(8.0, 4.0, errors="report")),
+    ]
+    print("\nsingle-cell call            whole UDF      core   UDF beyond core (target 50 us)")
+    for name, args, core in cases:
+        whole, core_time, python_side = single_cell(name, args, core)
+        label = f"{name}({len([a for a in args if a is not None])} args)"
+        print(f"  {label:24s} {whole * 1e6:8.1f} us {core_time * 1e6:7.1f} us "
+              f"{python_side * 1e6:9.1f} us")
+
+    speeds = np.linspace(0.5, 30.0, ROWS)
+    throws = pt.throw_distance(speeds)
+    columns = [
+        ("THROW_DISTANCE", [[v] for v in speeds.tolist()], {},
+         lambda: pt.throw_distance(speeds, errors="report")),
+        ("VEHICLE_SPEED", [[s] for s in throws.tolist()], {},
+         lambda: pt.vehicle_speed(throws, errors="report")),
+        ("VEHICLE_SPEED", [[s] for s in throws.tolist()], {"units": "mph"},
+         lambda: pt.vehicle_speed(pt.to_si(throws, "ft"), errors="report")),
+        ("THROW_DETAILS", [[v] for v in speeds.tolist()], {},
+         lambda: pt.throw_components(speeds, errors="report")),
+    ]
+    print(f"\n{ROWS}-row column, one call       whole UDF      core   (target 20 ms)")
+    for name, column, options, core in columns:
+        function = udfs.EXCEL_FUNCTIONS[name]
+        whole = best(lambda f=function, c=column, o=options: f(c, **o), 3)
+        label = name + (f" units={options['units']}" if options else "")
+        print(f"  {label:28s} {whole * 1e3:7.2f} ms {best(core, 3) * 1e3:7.2f} ms")
+
+
+if __name__ == "__main__":
+    main()
