@@ -33,7 +33,7 @@ ROWS = 12
 # Illustrative release speeds [m/s]; their slides are Eq 20 with f_p = 0.74, h = 0.1 m,
 # theta = 0 (Hill's set-up), rounded to 1 cm: Eq 21 then gives back about 0.74 while Eq 19
 # gives more, which is the paper's point.
-EXAMPLE_SPEEDS = (5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)
+EXAMPLE_SPEEDS = (8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0)
 EXAMPLE_F_P = 0.74
 EXAMPLE_H = 0.1
 

@@ -74,7 +74,7 @@ def build(book: Book) -> None:
             if key is None:
                 value = pt.TABLE_1["a_2"]
             elif key == "mu":
-                value = "= f_p"
+                value = "equals f_p"
             else:
                 value = pt.PRESETS[collision][key]
                 value = "Fig 3" if isinstance(value, pt.BilinearXL) else float(value)

@@ -125,7 +125,7 @@ _NOTES = {
 def _preset(collision: str, key: str):
     value = pt.PRESETS[collision][key]
     if key == "mu":
-        return "= f_p"
+        return "equals f_p"
     if isinstance(value, pt.BilinearXL):
         return "Fig 3"
     return float(value)
@@ -326,21 +326,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         r += 1
     ws[f"A{r}"] = "Built-in column, closed form"
     ws[f"A{r}"].font = BOLD
-    formula_cell(
-        ws,
-        f"B{r}",
-        f'IF(NOT({ok}),"#N/A: an input is outside the model\'s domain (column H); the '
-        'add-in column says which.",IF(used_phi<>0,"#N/A: road grade φ is not 0: Eq 17 '
-        'does not hold and the inverse has no closed form. Use the add-in column (exact '
-        'inverse of Eqs 1-10) or Goal Seek on the trial speed below.",IF(used_mu<>used_f_p,'
-        '"#N/A: μ differs from f_p: Eq 17 does not hold (no closed form). Use the add-in '
-        'column.",IF(used_throw<' + native.shortest_eq17_throw_expr(P) + ',"#N/A: the throw '
-        'is shorter than B at zero speed: the body sticks at ground impact, Eq 17 does not '
-        'hold. Use the add-in column.",IF(NOT(native_closed_form),"#N/A: at this speed the '
-        'body sticks at ground impact (Eq 9, Coulomb limit): Eq 17 does not hold. Use the '
-        'add-in column.","Eq 17 is exact here (φ = 0, μ = f_p, the body slides after ground '
-        'impact): both columns solve the same model.")))))',
-    )
+    formula_cell(ws, f"B{r}", _status_formula(ok, native.shortest_eq17_throw_expr(P)))
     ws.merge_cells(f"B{r}:H{r}")
     ws[f"B{r}"].alignment = WRAP
     ws.row_dimensions[r].height = 30
@@ -556,6 +542,32 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     protect(ws)
     print_setup(ws, f"A1:S{print_end}")
     ws.freeze_panes = "A5"
+
+
+_STATUS = [
+    ("NOT({ok})", "an input is outside the model's domain (column H); the add-in column says "
+     "which."),
+    ("used_phi<>0", "road grade φ is not 0: Eq 17 does not hold and the inverse has no closed "
+     "form. Use the add-in column (exact inverse of Eqs 1-10) or Goal Seek on the trial speed "
+     "below."),
+    ("used_mu<>used_f_p", "μ differs from f_p: Eq 17 does not hold (no closed form). Use the "
+     "add-in column."),
+    ("used_throw<{shortest}", "the throw is shorter than B at zero speed: the body sticks at "
+     "ground impact, Eq 17 does not hold. Use the add-in column."),
+    ("NOT(native_closed_form)", "at this speed the body sticks at ground impact (Eq 9, "
+     "Coulomb limit): Eq 17 does not hold. Use the add-in column."),
+]
+_STATUS_OK = ("Eq 17 is exact here (φ = 0, μ = f_p, the body slides after ground impact): "
+              "both columns solve the same model.")
+
+
+def _status_formula(ok: str, shortest: str) -> str:
+    """Nested IF: the first reason why the built-in column has no closed form, or OK."""
+    formula = f'"{_STATUS_OK}"'
+    for condition, reason in reversed(_STATUS):
+        test = condition.format(ok=ok, shortest=shortest)
+        formula = f'IF({test},"Built-in column #N/A: {reason}",{formula})'
+    return formula
 
 
 def _axis_font(chart) -> None:

@@ -114,7 +114,7 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
             cell = ws[f"{col_preset}{r}"]
             cell.fill = CONST_FILL
             if key == "mu":
-                cell.value = "= f_p"
+                cell.value = "equals f_p"
                 used = f"IF(ISBLANK({col_in}{r}),{collision}_used_f_p,{col_in}{r})"
             elif isinstance(preset, pt.BilinearXL):
                 cell.value = "Fig 3"

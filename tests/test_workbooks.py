@@ -1,0 +1,717 @@
+"""Template workbooks (issue 4): generated with openpyxl, recalculated by two engines.
+
+* the ``formulas`` package, with the UDF names bound to the add-in's functions: every UDF
+  cell equals its built-in twin and the core;
+* LibreOffice Calc, headless (the independent engine): every built-in cell equals the core
+  to the 15 significant digits LibreOffice writes;
+* openpyxl reads back the structure: names, validations, protection, charts, print set-up.
+
+Expected values come from the core (``import pedthrow``), called here with the case's inputs
+converted to SI. A cell that is meant to be an error (the built-in column where the closed
+form does not hold) is listed by the same rules the sheet states: road grade, mu != f_p,
+sticking at ground impact, a body landing backwards.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import sys
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import openpyxl
+import pedthrow as pt
+import pytest
+from pedthrow.units import UNIT_SYSTEMS, from_si, to_si
+from pedthrow_workbooks import (
+    TEMPLATES,
+    friction,
+    libreoffice,
+    paper_tables,
+    reconstruction,
+    throw_table,
+    write_workbooks,
+)
+from pedthrow_workbooks.reconstruction import ReconstructionCase
+
+try:
+    from pedthrow_xl.udfs import EXCEL_FUNCTIONS
+except ImportError:  # the add-in (issue 3) not there: only the formulas binding skips
+    EXCEL_FUNCTIONS = None
+
+UDF_NAMES = (
+    "THROW_DISTANCE", "VEHICLE_SPEED", "THROW_DETAILS", "FEQ", "HILL_FP", "HILL_DRAG",
+    "RECON_A", "RECON_B", "INDEX_SPEED", "INDEX_THROW", "SEARLE_MIN", "SEARLE_MAX",
+    "REST_GAP", "PEDTHROW_VERSION",
+)
+UDF_CALL = re.compile(r"\b(" + "|".join(UDF_NAMES) + r")\(", re.IGNORECASE)
+
+# Tolerances.
+# UDF against its built-in twin and the core, in the formulas package: the issue's 1e-9
+# relative. Both evaluate the same closed form in doubles (or the core's exact inverse,
+# converged to ~2e-15), so anything above 1e-12 would be a wrong formula, not rounding.
+REL_FORMULAS = 1e-9
+# LibreOffice writes 15 significant digits: rounding to 15 digits is up to 5e-15 relative
+# (5e-16 to 5e-15 depending on the leading digit), and the built-in formulas order their
+# operations differently from numpy (an ulp or two). Measured worst: 4.7e-15. 1e-14 is that
+# budget with a factor 2; a formula wrong by 1e-7 fails here (checked by editing Eq 10).
+REL_LIBREOFFICE = 1e-14
+# Absolute floor, for zeros (a stuck body's slide) and for the difference columns of the
+# paper tables (A - printed A, B - f_p h), whose error is a few ulps of the operands
+# (~4e-16 for A ~ 3.8), not of the small difference.
+ABS_ZERO = 1e-14
+
+
+# -- the cases ---------------------------------------------------------------------------
+RECON_CASES = {
+    # README worked example: adult wrap, 18.78 m, paper defaults, Fig 3 x_L, km/h.
+    "wrap-kmh": ReconstructionCase(),
+    # Child forward projection in mph/ft/lb with several parameters given.
+    "forward-mph": ReconstructionCase(units="mph", collision="forward", throw=40.0, theta=3.0,
+                                      h=1.5, alpha=1.2, m_p=70.0, trial_speed=25.0),
+    # Uphill grade, constant x_L: no closed-form inverse; at v = 0 the body lands moving
+    # backwards, so the built-in minimum throw is #N/A too.
+    "uphill": ReconstructionCase(units="m/s", phi=4.0, x_L=1.0, throw=20.0),
+    # Steep launch at low speed: the body sticks at ground impact (Eq 9 Coulomb limit).
+    "sticking": ReconstructionCase(units="m/s", theta=35.0,
+                                   throw=round(float(pt.throw_distance(4.0, theta=35.0)), 4),
+                                   trial_speed=4.0),
+    # mu given different from f_p, constant x_L, downhill trial: Eq 17 does not hold.
+    "mu-not-fp": ReconstructionCase(units="km/h", mu=0.5, x_L=1.2, throw=25.0),
+}
+THROW_CASES = {
+    "kmh": {},
+    "mph-grade": {"units": "mph", "first": 5.0, "step": 3.0,
+                  "overrides": {("wrap", "phi"): -2.0, ("forward", "h"): 1.5,
+                                ("forward", "alpha"): 1.25}},
+}
+FRICTION_CASES = {
+    "ms": {},
+    "kmh-short": {"units": "km/h", "rows": [(30.0, 4.5), (45.0, 11.0), (50.0, 14.2)]},
+}
+
+
+@dataclass
+class Expected:
+    """Core values of one workbook: name -> value or list of values (None: an empty cell
+    ("")), and the names whose built-in cells are meant to be #N/A."""
+
+    values: dict[str, object] = field(default_factory=dict)
+    native_na: set[str] = field(default_factory=set)
+
+
+def _factors(units):
+    system = UNIT_SYSTEMS[units]
+    return (to_si(1.0, system["speed"]), to_si(1.0, system["length"]),
+            to_si(1.0, system["mass"]))
+
+
+def _si_params(case: ReconstructionCase):
+    _, length, mass = _factors(case.units)
+    scale = {"h": length, "x_L": length, "m_c": mass, "m_p": mass}
+    params = {}
+    for key in ("theta", "phi", "h", "f_p", "mu", "alpha", "x_L", "m_c", "m_p"):
+        value = getattr(case, key)
+        params[key] = None if value is None else value * scale.get(key, 1.0)
+    return params
+
+
+def _closed_form(s_p, params, collision):
+    """Where the sheet says Eq 17 is exact: phi = 0, mu = f_p, s_p >= B(0), sliding."""
+    p = pt.resolve_parameters(collision, **params)
+    x_l0 = float(p["x_L"](0.0)) if isinstance(p["x_L"], pt.BilinearXL) else p["x_L"]
+    if p["phi"] != 0 or p["mu"] != p["f_p"] or s_p < x_l0 + p["f_p"] * p["h"]:
+        return False
+    v = pt.vehicle_speed(s_p, collision=collision, **params)
+    return not bool(pt.throw_components(v, collision=collision, **params).stuck)
+
+
+def expected_reconstruction(case: ReconstructionCase) -> Expected:
+    S, L, _ = _factors(case.units)
+    params = _si_params(case)
+    c = case.collision
+    p = pt.resolve_parameters(c, **params)
+    s_p = case.throw * L
+    v = pt.vehicle_speed(s_p, collision=c, **params)
+    e = Expected()
+    val = e.values
+    val["vehicle_speed"] = v / S
+    for suffix, f_p in (("_fp_low", 0.7), ("_fp_high", 0.8)):
+        low = {**params, "f_p": f_p}
+        val[f"vehicle_speed{suffix}"] = pt.vehicle_speed(s_p, collision=c, **low) / S
+        if not _closed_form(s_p, low, c):
+            e.native_na.add(f"vehicle_speed{suffix}")
+    closed = _closed_form(s_p, params, c)
+    coeff = {k: params[k] for k in ("theta", "h", "f_p", "alpha", "m_c", "m_p")}
+    val["recon_A"] = pt.reconstruction_coefficients(collision=c, x_L=0.0, **coeff).A * (
+        math.sqrt(L) / S)
+    val["recon_B"] = pt.reconstruction_coefficients(
+        collision=c, x_L=params["x_L"], v_c0=v, **coeff).B / L
+    val["feq"] = pt.feq(v, s_p)
+    for key in ("evans-smith", "happer"):
+        val[f"index_speed_{key.replace('-', '_')}"] = pt.index_speed(s_p, coefficients=key) / S
+    val["searle_min"] = pt.searle_min_speed(s_p, h=p["h"], mu=p["f_p"]) / S
+    val["searle_max"] = pt.searle_max_speed(s_p, h=p["h"], mu=p["f_p"]) / S
+    val["throw_at_speed"] = pt.throw_distance(v, collision=c, **params) / L
+    val["minimum_throw"] = pt.minimum_throw(collision=c, **params) / L
+    if not closed:
+        e.native_na |= {"vehicle_speed", "feq", "throw_at_speed"}
+        if isinstance(p["x_L"], pt.BilinearXL):
+            e.native_na.add("recon_B")
+    if pt.throw_components(0.0, collision=c, **params).v_pRx < 0:
+        e.native_na.add("minimum_throw")
+    trial = case.trial_speed if case.trial_speed is not None else (
+        reconstruction.TRIAL_SPEEDS[case.units])
+    comps = pt.throw_components(trial * S, collision=c, **params)
+    val |= {
+        "trial_launch_speed": comps.v_p0 / S, "trial_flight_time": comps.t_R,
+        "trial_flight_range": comps.R / L, "trial_impact_vx": comps.v_pRx / S,
+        "trial_impact_vy": -comps.v_pRy / S, "trial_slide_speed": comps.v_pRx_prime / S,
+        "trial_slide": comps.s / L, "trial_x_L": comps.x_L / L, "trial_throw": comps.s_p / L,
+    }
+    speeds = np.arange(reconstruction.CURVE_POINTS) * reconstruction.CURVE_STEPS[case.units]
+    curve = pt.throw_components(speeds * S, collision=c, **params)
+    val["curve_speed"] = list(speeds)
+    val["curve_throw"] = [None if vx < 0 else s / L for vx, s in zip(curve.v_pRx, curve.s_p,
+                                                                      strict=True)]
+    val["pedthrow_version"] = pt.__version__
+    return e
+
+
+def expected_throw_table(units="km/h", first=10.0, step=5.0, overrides=None) -> Expected:
+    S, L, M = _factors(units)
+    overrides = overrides or {}
+    scale = {"h": L, "x_L": L, "m_c": M, "m_p": M}
+    speeds = first + np.arange(throw_table.ROWS) * step
+    e = Expected()
+    e.values["table_speed"] = list(speeds)
+    for c in throw_table.COLLISIONS:
+        params = {k: v * scale.get(k, 1.0) for (col, k), v in overrides.items() if col == c}
+        e.values[f"{c}_throw"] = list(pt.throw_distance(speeds * S, collision=c, **params) / L)
+    for key in ("evans-smith", "happer"):
+        e.values[f"index_throw_{key.replace('-', '_')}"] = list(
+            pt.index_throw_distance(speeds * S, coefficients=key) / L)
+    e.values["pedthrow_version"] = pt.__version__
+    return e
+
+
+def expected_paper_tables() -> Expected:
+    e = Expected()
+    rows = pt.TABLE_2
+    coeffs = []
+    for row in rows:
+        p = row.parameters()
+        kw = {k: p[k] for k in ("theta", "h", "f_p", "alpha", "m_c", "m_p")}
+        coeffs.append((row, p, pt.reconstruction_coefficients(collision=row.collision,
+                                                              x_L=0.0, **kw)))
+    e.values["table2_A"] = [c.A for _, _, c in coeffs]
+    e.values["table2_fph"] = [c.B for _, _, c in coeffs]  # Eq 16 with x_L = 0: f_p h
+    e.values["table2_A_deviation"] = [c.A - r.A for r, _, c in coeffs]
+    e.values["table2_x_L_implied"] = [r.B - c.B for r, _, c in coeffs]
+    e.values["table2_alpha_implied"] = [c.A_p * (p["m_c"] + p["m_p"]) / (r.A * p["m_c"])
+                                        for r, p, c in coeffs]
+    e.values["pedthrow_version"] = pt.__version__
+    return e
+
+
+def expected_friction(units="m/s", rows=None, height=None) -> Expected:
+    S, L, _ = _factors(units)
+    rows = friction.example_rows(units) if rows is None else rows
+    if height is None:  # the template's default: 0.1 m in the units system, 4 decimals
+        height = round(from_si(friction.EXAMPLE_H, UNIT_SYSTEMS[units]["length"]), 4)
+    h = height * L
+    drag, corrected = [], []
+    for i in range(friction.ROWS):
+        if i < len(rows):
+            v, s = rows[i][0] * S, rows[i][1] * L
+            drag.append(pt.hill_drag(v, s))
+            corrected.append(pt.hill_fp(v, s, h=h))
+        else:
+            drag.append(None)
+            corrected.append(None)
+    e = Expected()
+    e.values["hill_drag"], e.values["hill_fp"] = drag, corrected
+    e.values["mean_hill_drag"] = float(np.mean([d for d in drag if d is not None]))
+    e.values["mean_hill_fp"] = float(np.mean([d for d in corrected if d is not None]))
+    e.values["pedthrow_version"] = pt.__version__
+    return e
+
+
+@dataclass
+class Generated:
+    path: Path
+    expected: Expected
+
+
+def _generate(directory: Path) -> dict[str, Generated]:
+    directory.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for key, case in RECON_CASES.items():
+        path = directory / f"reconstruction-{key}.xlsx"
+        reconstruction.write(path, case)
+        out[f"reconstruction-{key}"] = Generated(path, expected_reconstruction(case))
+    for key, kwargs in THROW_CASES.items():
+        path = directory / f"throw-table-{key}.xlsx"
+        throw_table.write(path, **kwargs)
+        out[f"throw-table-{key}"] = Generated(path, expected_throw_table(**kwargs))
+    path = directory / "paper-tables.xlsx"
+    paper_tables.write(path)
+    out["paper-tables"] = Generated(path, expected_paper_tables())
+    for key, kwargs in FRICTION_CASES.items():
+        path = directory / f"friction-{key}.xlsx"
+        friction.write(path, **kwargs)
+        out[f"friction-{key}"] = Generated(path, expected_friction(**kwargs))
+    return out
+
+
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory) -> dict[str, Generated]:
+    return _generate(tmp_path_factory.mktemp("workbooks"))
+
+
+# -- reading cells back ------------------------------------------------------------------
+def _cells_of(wb, name):
+    """[(sheet title, 'B7'), ...] of a defined name."""
+    cells = []
+    for sheet, ref in wb.defined_names[name].destinations:
+        block = wb[sheet][ref.replace("$", "")]
+        if isinstance(block, tuple):
+            cells += [(sheet, c.coordinate) for row in block for c in row]
+        else:
+            cells.append((sheet, block.coordinate))
+    return cells
+
+
+def _formula_cells(wb):
+    """{(sheet, coordinate): formula text} of every formula cell."""
+    out = {}
+    for ws in wb.worksheets:
+        for row in ws.iter_rows():
+            for cell in row:
+                if isinstance(cell.value, str) and cell.value.startswith("="):
+                    out[(ws.title, cell.coordinate)] = cell.value
+    return out
+
+
+def _twins(wb):
+    """Names X with a twin X_native (the UDF cell and its built-in twin)."""
+    return sorted(n for n in wb.defined_names if f"{n}_native" in wb.defined_names)
+
+
+def _is_error(value):
+    return isinstance(value, str) and value.startswith("#")
+
+
+def _close(actual, expected, rel):
+    if isinstance(expected, str):
+        return actual == expected
+    return (isinstance(actual, (int, float)) and not isinstance(actual, bool)
+            and math.isclose(actual, expected, rel_tol=rel, abs_tol=ABS_ZERO))
+
+
+def _check_values(values, wb, gen: Generated, names, rel, *, native: bool):
+    """Compare the engine's values of ``names`` (+ "_native" if native) with the core;
+    returns a list of failures (empty: all good)."""
+    failures = []
+    for base in names:
+        if base not in gen.expected.values:
+            continue
+        name = f"{base}_native" if native else base
+        expected = gen.expected.values[base]
+        expected = expected if isinstance(expected, list) else [expected]
+        cells = _cells_of(wb, name)
+        assert len(cells) == len(expected), name
+        for cell, want in zip(cells, expected, strict=True):
+            got = values[cell]
+            if native and base in gen.expected.native_na or want is None and base.startswith(
+                    "curve"):
+                if not (got == "#N/A"):
+                    failures.append(f"{name} {cell}: {got!r}, meant to be #N/A")
+            elif want is None:
+                if got not in (None, ""):
+                    failures.append(f"{name} {cell}: {got!r}, meant to be empty")
+            elif not _close(got, want, rel):
+                failures.append(f"{name} {cell}: {got!r} != core {want!r}")
+    return failures
+
+
+# -- structure (openpyxl) ----------------------------------------------------------------
+def test_write_workbooks_writes_the_four_templates(tmp_path):
+    paths = write_workbooks(tmp_path / "new")
+    assert [p.name for p in paths] == list(TEMPLATES)
+    for path in paths:
+        wb = openpyxl.load_workbook(path)
+        assert wb.sheetnames[-1] == "About"
+        with zipfile.ZipFile(path) as archive:  # plain .xlsx: no macros
+            names = archive.namelist()
+            assert not any("vbaProject" in n for n in names)
+            assert "macroEnabled" not in archive.read("[Content_Types].xml").decode()
+
+
+def test_command_line_writes_into_the_named_folder(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "pedthrow_workbooks", str(tmp_path / "x")],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in (tmp_path / "x").iterdir()) == sorted(TEMPLATES)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    done = subprocess.run([sys.executable, "-m", "pedthrow_workbooks", str(blocker / "x")],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) == 1
+
+
+def test_generated_formulas_have_no_cached_values(generated):
+    # What an engine reads back from these cells must have been computed by that engine.
+    for gen in generated.values():
+        wb = openpyxl.load_workbook(gen.path, data_only=True)
+        formulas = _formula_cells(openpyxl.load_workbook(gen.path))
+        assert formulas
+        assert all(wb[s][c].value is None for s, c in formulas)
+
+
+@pytest.mark.parametrize("key", ["reconstruction-wrap-kmh", "throw-table-kmh", "paper-tables",
+                                 "friction-ms"])
+def test_every_udf_cell_has_a_named_native_twin(generated, key):
+    wb = openpyxl.load_workbook(generated[key].path)
+    formulas = _formula_cells(wb)
+    named = {cell: name for name in wb.defined_names for cell in _cells_of(wb, name)}
+    udf_cells = {cell for cell, text in formulas.items() if UDF_CALL.search(text)}
+    assert udf_cells
+    for cell in udf_cells:
+        name = named.get(cell)
+        assert name, f"UDF cell {cell} has no defined name"
+        assert f"{name}_native" in wb.defined_names, name
+        twin = _cells_of(wb, f"{name}_native")
+        assert len(twin) == len(_cells_of(wb, name))
+        assert all(not UDF_CALL.search(formulas[c]) for c in twin), f"{name}_native uses a UDF"
+
+
+def test_reconstruction_names_inputs_validations_notes(generated):
+    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    ws = wb["Reconstruction"]
+    for name in ("vehicle_speed", "vehicle_speed_native", "recon_A", "recon_A_native",
+                 "recon_B", "recon_B_native", "feq", "feq_native", "index_speed_happer_native",
+                 "searle_min_native", "searle_max_native", "native_status"):
+        assert name in wb.defined_names
+        assert wb.defined_names[name].localSheetId is None  # workbook-scoped
+    inputs = [n for n in wb.defined_names if n.startswith("input_")]
+    assert {"input_units", "input_collision", "input_throw", "input_theta", "input_phi",
+            "input_h", "input_f_p", "input_mu", "input_alpha", "input_x_L", "input_m_c",
+            "input_m_p"} <= set(inputs)
+    validated = {}
+    for dv in ws.data_validations.dataValidation:
+        for rng in dv.sqref.ranges:
+            validated[rng.coord] = dv
+    for name in inputs:
+        (_, coord), = _cells_of(wb, name)
+        cell = ws[coord]
+        assert cell.protection.locked is False, name
+        assert cell.comment is not None and cell.comment.text, name
+        dv = validated[coord]
+        assert dv.showErrorMessage and dv.errorStyle == "stop" and dv.allow_blank, name
+    (_, units), = _cells_of(wb, "input_units")
+    assert validated[units].type == "list" and validated[units].formula1 == '"m/s,km/h,mph"'
+    (_, theta), = _cells_of(wb, "input_theta")
+    assert f"ABS({theta})<90" in validated[theta].formula1
+    (_, f_p), = _cells_of(wb, "input_f_p")
+    assert f"{f_p}>0" in validated[f_p].formula1 and "used_phi" in validated[f_p].formula1
+    # Formulas are locked, the sheet is protected without a password.
+    for name in ("vehicle_speed", "vehicle_speed_native", "used_theta", "eq17_speed_si"):
+        assert ws[_cells_of(wb, name)[0][1]].protection.locked is True
+    assert ws.protection.sheet is True and not ws.protection.password
+    # Number formats: speeds to 0.1, A and B to 0.01 like Table 2.
+    assert ws[_cells_of(wb, "vehicle_speed")[0][1]].number_format == "0.0"
+    assert ws[_cells_of(wb, "recon_A_native")[0][1]].number_format == "0.00"
+
+
+def test_every_sheet_is_protected_and_printable(generated):
+    for gen in generated.values():
+        wb = openpyxl.load_workbook(gen.path)
+        for ws in wb.worksheets:
+            assert ws.protection.sheet is True and not ws.protection.password, ws.title
+            assert ws.print_area, ws.title
+            assert str(ws.page_setup.paperSize) == ws.PAPERSIZE_A4
+            assert ws.page_setup.fitToWidth == 1 and ws.sheet_properties.pageSetUpPr.fitToPage
+            for row in ws.iter_rows():
+                for cell in row:
+                    if cell.protection.locked is False:
+                        assert cell.fill.fgColor.rgb.endswith("FFF2CC"), (ws.title, cell)
+
+
+def test_charts(generated):
+    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    charts = wb["Reconstruction"]._charts
+    assert len(charts) == 1 and charts[0].tagname == "scatterChart"
+    curve, case = charts[0].series
+    assert "$B$" in curve.xVal.numRef.f and "$A$" in curve.yVal.numRef.f
+    names = {n: wb.defined_names[n].attr_text for n in ("marker_throw", "marker_speed")}
+    assert case.xVal.numRef.f == names["marker_throw"]
+    assert case.yVal.numRef.f == names["marker_speed"]
+    wb = openpyxl.load_workbook(generated["throw-table-kmh"].path)
+    (chart,) = wb["Throw table"]._charts
+    assert len(chart.series) == 4
+
+
+def test_about_sheet_cites_the_paper_and_the_equations(generated):
+    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    text = " ".join(str(c.value) for row in wb["About"].iter_rows() for c in row if c.value)
+    assert "SAE Technical Paper 2001-01-0898" in text
+    for eq in ("Eq 17", "Eq 13", "Eq 12", "Eqs 15, 18", "Eq 16", "Searle"):
+        assert eq in text
+    assert "no closed form" in text
+
+
+def test_headers_carry_units(generated):
+    wb = openpyxl.load_workbook(generated["throw-table-kmh"].path)
+    ws = wb["Throw table"]
+    (_, first), = _cells_of(wb, "table_speed")[:1]
+    header_row = ws[first].row - 1
+    headers = [c.value for c in ws[header_row] if c.value]
+    assert len(headers) == 9
+    assert all("speed_unit" in h or "length_unit" in h for h in headers)
+
+
+# -- formulas package: the UDF names bound to the add-in -----------------------------------
+def _bind_addin():
+    import formulas
+    import schedula as sh
+    from formulas.functions import Error, wrap_func
+    from formulas.ranges import Ranges
+    from formulas.tokens.operand import XlError
+
+    def cell(x):
+        if x is sh.EMPTY:
+            return None
+        if isinstance(x, XlError):
+            return str(x)
+        if isinstance(x, (bool, np.bool_)):
+            return bool(x)
+        if isinstance(x, (int, float, np.integer, np.floating)):
+            return float(x)
+        return x
+
+    def argument(a):
+        if isinstance(a, Ranges):
+            a = a.value
+        if isinstance(a, np.ndarray):
+            if a.size == 1:
+                return cell(a.ravel()[0])
+            return [[cell(x) for x in row] for row in a.tolist()]
+        return cell(a)
+
+    def result(r):
+        if isinstance(r, list):
+            return np.array([[result(x) for x in row] for row in r], dtype=object)
+        if isinstance(r, str) and r.startswith("#"):
+            return Error.errors.get(str(r), Error.errors["#VALUE!"])
+        return r
+
+    def adapt(function):
+        def excel_call(*args):
+            return result(function(*map(argument, args)))
+        # formulas' own wrapper: resolves Ranges to values, waits for uncomputed inputs.
+        return wrap_func(excel_call)
+
+    registry = formulas.get_functions()
+    saved = {name: registry.get(name) for name in EXCEL_FUNCTIONS}
+    for name, function in EXCEL_FUNCTIONS.items():
+        registry[name] = adapt(function)
+    return registry, saved
+
+
+@pytest.fixture(scope="session")
+def formulas_values(generated):
+    """Every generated workbook computed by the formulas package with the add-in bound:
+    {key: {(sheet, coordinate): value}}."""
+    if EXCEL_FUNCTIONS is None:
+        pytest.skip("pedthrow_xl.udfs (the add-in, issue 3) is not installed")
+    import formulas
+
+    registry, saved = _bind_addin()
+    try:
+        out = {}
+        for key, gen in generated.items():
+            model = formulas.ExcelModel().loads(str(gen.path)).finish()
+            solution = model.calculate()
+            values = {}
+            prefix = f"'[{gen.path.name}]".upper()
+            for ref, ranges in solution.items():
+                ref_upper = ref.upper()
+                if not ref_upper.startswith(prefix) or ":" in ref or "!" not in ref:
+                    continue
+                sheet_part, coord = ref.rsplit("!", 1)
+                sheet = sheet_part[len(prefix):].strip("'")
+                v = np.asarray(ranges.value).ravel()[0]
+                values[(sheet, coord)] = _plain(v)
+            wb = openpyxl.load_workbook(gen.path)
+            titles = {t.upper(): t for t in wb.sheetnames}
+            out[key] = {(titles[s], c): v for (s, c), v in values.items() if s in titles}
+        return out
+    finally:
+        for name, function in saved.items():
+            if function is None:
+                registry.pop(name, None)
+            else:
+                registry[name] = function
+
+
+def _plain(v):
+    import schedula as sh
+    from formulas.tokens.operand import XlError
+
+    if v is sh.EMPTY:
+        return None
+    if isinstance(v, XlError):
+        return str(v)
+    if isinstance(v, (np.bool_, bool)):
+        return bool(v)
+    if isinstance(v, (np.integer, np.floating, int, float)):
+        return float(v)
+    return v
+
+
+@pytest.mark.parametrize("key", sorted(
+    [f"reconstruction-{k}" for k in RECON_CASES] + [f"throw-table-{k}" for k in THROW_CASES]
+    + ["paper-tables"] + [f"friction-{k}" for k in FRICTION_CASES]))
+def test_formulas_udf_equals_native_twin_and_core(generated, formulas_values, key):
+    gen = generated[key]
+    values = formulas_values[key]
+    wb = openpyxl.load_workbook(gen.path)
+    twins = _twins(wb)
+    assert twins
+    natives = sorted({n[: -len("_native")] for n in wb.defined_names if n.endswith("_native")})
+    failures = _check_values(values, wb, gen, twins, REL_FORMULAS, native=False)
+    failures += _check_values(values, wb, gen, natives, REL_FORMULAS, native=True)
+    # UDF and twin against each other where both are numbers (they check each other).
+    for name in twins:
+        for udf, nat in zip(_cells_of(wb, name), _cells_of(wb, f"{name}_native"), strict=True):
+            a, b = values[udf], values[nat]
+            if isinstance(a, float) and isinstance(b, float):
+                if not math.isclose(a, b, rel_tol=REL_FORMULAS, abs_tol=ABS_ZERO):
+                    failures.append(f"{name} {udf} {a!r} vs twin {nat} {b!r}")
+    assert not failures, "\n".join(failures)
+    # Every twin has a core expectation: nothing was left unchecked.
+    assert set(twins) <= set(gen.expected.values)
+
+
+@pytest.mark.parametrize("key", sorted(
+    [f"reconstruction-{k}" for k in RECON_CASES] + [f"throw-table-{k}" for k in THROW_CASES]
+    + ["paper-tables"] + [f"friction-{k}" for k in FRICTION_CASES]))
+def test_formulas_no_unintended_errors(generated, formulas_values, key):
+    gen = generated[key]
+    values = formulas_values[key]
+    wb = openpyxl.load_workbook(gen.path)
+    allowed = _allowed_errors(wb, gen)
+    errors = {cell: values.get(cell) for cell in _formula_cells(wb)
+              if _is_error(values.get(cell)) and cell not in allowed}
+    assert not errors
+
+
+def _expected_blank_cells(wb, gen: Generated):
+    cells = set()
+    for base, want in gen.expected.values.items():
+        if isinstance(want, list) and not base.startswith("curve"):
+            for name in (base, f"{base}_native"):
+                if name in wb.defined_names:
+                    cells |= {c for c, w in zip(_cells_of(wb, name), want, strict=True)
+                              if w is None}
+    return cells
+
+
+def _allowed_errors(wb, gen: Generated):
+    """Cells meant to be #N/A: the built-in cells the sheet says have no closed form, and
+    the helper cells of Eq 17 where the throw is shorter than Eq 17's B."""
+    allowed = set()
+    for base in gen.expected.native_na:
+        allowed |= set(_cells_of(wb, f"{base}_native"))
+    throws = gen.expected.values.get("curve_throw") or []
+    if throws:
+        for cell, want in zip(_cells_of(wb, "curve_throw_native"), throws, strict=True):
+            if want is None:
+                allowed.add(cell)
+    if "vehicle_speed_native" in {f"{b}_native" for b in gen.expected.native_na}:
+        allowed |= set(_cells_of(wb, "marker_speed"))
+    return allowed
+
+
+# -- LibreOffice: the independent engine ---------------------------------------------------
+@pytest.fixture(scope="session")
+def libreoffice_values(generated, tmp_path_factory):
+    """Each generated workbook opened, recalculated and saved by LibreOffice Calc (one
+    LibreOffice start for all), read back with openpyxl: {key: workbook with values}."""
+    if libreoffice.soffice() is None:
+        if os.environ.get("CI"):
+            pytest.fail("LibreOffice (soffice) is missing in CI: .ci/run installs "
+                        "libreoffice-calc-nogui")
+        pytest.skip("LibreOffice (soffice) is not installed (apt-get install "
+                    "libreoffice-calc-nogui); CI runs this test")
+    out_dir = tmp_path_factory.mktemp("libreoffice")
+    keys = list(generated)
+    outputs = libreoffice.convert([generated[k].path for k in keys], out_dir)
+    return {k: openpyxl.load_workbook(p, data_only=True) for k, p in zip(keys, outputs,
+                                                                       strict=True)}
+
+
+def _lo_values(wb_values):
+    return {(ws.title, c.coordinate): c.value for ws in wb_values.worksheets
+            for row in ws.iter_rows() for c in row}
+
+
+@pytest.mark.parametrize("key", sorted(
+    [f"reconstruction-{k}" for k in RECON_CASES] + [f"throw-table-{k}" for k in THROW_CASES]
+    + ["paper-tables"] + [f"friction-{k}" for k in FRICTION_CASES]))
+def test_libreoffice_native_cells_equal_the_core(generated, libreoffice_values, key):
+    gen = generated[key]
+    wb = openpyxl.load_workbook(gen.path)
+    values = _lo_values(libreoffice_values[key])
+    natives = sorted({n[: -len("_native")] for n in wb.defined_names if n.endswith("_native")})
+    failures = _check_values(values, wb, gen, natives, REL_LIBREOFFICE, native=True)
+    assert not failures, "\n".join(failures)
+    checked = [n for n in natives if n in gen.expected.values]
+    assert len(checked) >= 3
+
+
+@pytest.mark.parametrize("key", sorted(
+    [f"reconstruction-{k}" for k in RECON_CASES] + [f"throw-table-{k}" for k in THROW_CASES]
+    + ["paper-tables"] + [f"friction-{k}" for k in FRICTION_CASES]))
+def test_libreoffice_no_native_cell_is_an_error(generated, libreoffice_values, key):
+    gen = generated[key]
+    wb = openpyxl.load_workbook(gen.path)
+    values = _lo_values(libreoffice_values[key])
+    formulas = _formula_cells(wb)
+    # The add-in's cells: those that call a UDF, and those named as a UDF result (the mean
+    # of a UDF column calls none itself).
+    udf_cells = {cell for cell, text in formulas.items() if UDF_CALL.search(text)}
+    udf_cells |= {cell for name in _twins(wb) for cell in _cells_of(wb, name)}
+    allowed = _allowed_errors(wb, gen)
+    # LibreOffice computed every formula (openpyxl wrote none of these values); only the
+    # formulas that are meant to show an empty text ("" for a blank input row) read back
+    # as empty.
+    blank = _expected_blank_cells(wb, gen)
+    missing = [cell for cell in formulas if values.get(cell) is None and cell not in blank]
+    assert not missing
+    errors = {cell: values[cell] for cell in formulas
+              if cell not in udf_cells and cell not in allowed and _is_error(values[cell])}
+    assert not errors
+    # Without the add-in the UDF cells are errors: proof that no value was made up.
+    assert all(_is_error(values[cell]) for cell in udf_cells)
+
+
+def test_libreoffice_status_line_explains_the_missing_closed_form(generated,
+                                                                  libreoffice_values):
+    status = {}
+    for key in RECON_CASES:
+        wb = openpyxl.load_workbook(generated[f"reconstruction-{key}"].path)
+        (cell,) = _cells_of(wb, "native_status")
+        status[key] = _lo_values(libreoffice_values[f"reconstruction-{key}"])[cell]
+    assert status["wrap-kmh"].startswith("Eq 17 is exact here")
+    assert status["forward-mph"].startswith("Eq 17 is exact here")
+    assert "road grade" in status["uphill"]
+    assert "sticks" in status["sticking"]
+    assert "μ differs from f_p" in status["mu-not-fp"]
