@@ -354,3 +354,4 @@ def test_every_function_has_a_short_description():
     """Function wizard texts fit Excel's 255-character limit (issue 3)."""
     for name, function in EXCEL_FUNCTIONS.items():
         assert 20 <= len(function.__doc__) <= 255, name
+        assert "\n" not in function.__doc__, name  # the wizard shows one line

@@ -53,13 +53,13 @@ class Param:
 
 @dataclass
 class Result:
-    """Evaluated cells: ``values[i, j]`` output j of cell i (SI converted to the cell's
-    units), ``errors[i]`` None or the cell's :class:`ExcelError`; ``shape`` None for a
-    single cell."""
+    """Evaluated cells: ``values[i][j]`` output j of cell i in the cell's units,
+    ``errors[i]`` None or the cell's :class:`ExcelError`; ``shape`` None for a single cell
+    (then plain lists, else numpy arrays)."""
 
     shape: tuple[int, int] | None
-    values: np.ndarray
-    errors: np.ndarray
+    values: np.ndarray | list
+    errors: np.ndarray | list
 
 
 @dataclass(frozen=True)
@@ -116,7 +116,7 @@ class Udf:
         if error is None:
             error = next((self._missing(p) for p, c in zip(self.params, cells, strict=True)
                           if p.required and c.empty), None)
-        values = np.full((1, len(self.outputs)), np.nan)
+        row = [math.nan] * len(self.outputs)
         if error is None:
             kwargs, units = self._core_arguments(cells, 0, None)
             try:
@@ -124,13 +124,13 @@ class Udf:
             except ValueError as exc:
                 error = num_error(self._explain(str(exc), units))
             else:
-                values[0] = [column.item() for column in columns]
+                row = [column.item() for column in columns]
                 reason = str(reason.item() if hasattr(reason, "item") else reason)
                 if reason:
                     error = num_error(self._explain(reason, units))
-                elif not np.isfinite(values).all():
+                elif not all(map(math.isfinite, row)):
                     error = _TOO_LARGE
-        return Result(None, values, [error])
+        return Result(None, [row], [error])
 
     def _missing(self, p: Param) -> ExcelError:
         return value_error(f"{p.name}: the cell is empty (a number is required)")
@@ -225,6 +225,13 @@ class Udf:
         """Float / 2-D list of floats, booleans and Excel errors, as Excel receives it: one
         cell per input cell for a single output, one row per input cell (row-major) for
         several."""
+        if result.shape is None:
+            error = result.errors[0]
+            row = [bool(x) if kind == "bool" else x
+                   for x, kind in zip(result.values[0], self.outputs, strict=True)]
+            if error is not None:
+                row = [error] * len(row)
+            return row[0] if len(row) == 1 else [row]
         errors = np.asarray(result.errors, dtype=object)
         bad = ~_usable(errors)
         if len(self.outputs) == 1:
@@ -232,8 +239,6 @@ class Udf:
             if bad.any():
                 column = column.astype(object)
                 column[bad] = errors[bad]
-            if result.shape is None:
-                return column[0] if bad[0] else float(column[0])
             return column.reshape(result.shape).tolist()
         columns = [(result.values[:, j] != 0).tolist() if kind == "bool"
                    else result.values[:, j].tolist() for j, kind in enumerate(self.outputs)]

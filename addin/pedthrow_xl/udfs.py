@@ -238,8 +238,7 @@ _UDFS = {
 
 
 def PEDTHROW_REASON(function_name, *args):
-    """Why a cell is an error: call with the name of a pedthrow function and the same
-    arguments; returns the reason for each cell ("" where the function gives a number)."""
+    """Why a pedthrow cell is an error: the function's name and the same arguments give each cell's reason ("" where it gives a number)."""  # noqa: E501 (one line for Excel)
     udf = _UDFS.get(function_name.strip().upper()) if isinstance(function_name, str) else None
     if udf is None:
         return value_error(f"function_name must be one of {', '.join(_UDFS)}")
