@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 import types
@@ -382,3 +383,20 @@ def test_bad_input_in_a_subprocess_has_no_traceback():
         assert done.returncode == 2, args
         assert done.stdout == ""
         assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr
+
+
+def test_window_without_a_display_is_one_line_exit_2():
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    done = subprocess.run([sys.executable, "-m", "pedthrow", "window"], capture_output=True,
+                          text=True, timeout=60, env=env)
+    assert done.returncode == 2
+    assert len(done.stderr.splitlines()) == 1 and "cannot open the window" in done.stderr
+
+
+def test_calc_doctests():
+    import doctest
+
+    from pedthrow_calc import calc
+
+    failed, attempted = doctest.testmod(calc)
+    assert attempted >= 2 and failed == 0
