@@ -11,6 +11,7 @@ import argparse
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 from .calc import (
@@ -148,7 +149,7 @@ def build_parser() -> Parser:
         p = sub.add_parser(
             name,
             help=help_,
-            description=description,
+            description=textwrap.fill(description, 88),
             epilog="examples:\n" + "\n".join(f"  {e}" for e in examples),
             formatter_class=argparse.RawDescriptionHelpFormatter,
             allow_abbrev=False,
