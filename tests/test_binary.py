@@ -93,3 +93,16 @@ def test_binary_window_starts_under_xvfb(binary, xvfb_display):
     assert seen["first_title"] == EMPTY_TITLE
     assert seen["title"] == EXPECTED_TITLE, seen
     assert seen["returncode"] == 0, seen
+
+
+def test_binary_writes_the_workbooks(binary, tmp_path):
+    import pedthrow_workbooks
+
+    if not hasattr(pedthrow_workbooks, "write_workbooks"):
+        pytest.skip("pedthrow_workbooks.write_workbooks not written yet")
+    done = run(binary, "workbooks", str(tmp_path), "--json")
+    assert done.returncode == 0, done.stderr
+    files = json.loads(done.stdout)["files"]
+    assert len(files) >= 1
+    for name in files:
+        assert Path(name).read_bytes()[:2] == b"PK"  # an .xlsx is a zip

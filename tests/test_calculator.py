@@ -15,6 +15,7 @@ import os
 import subprocess
 import sys
 import types
+from pathlib import Path
 
 import pedthrow as pt
 import pytest
@@ -400,3 +401,13 @@ def test_calc_doctests():
 
     failed, attempted = doctest.testmod(calc)
     assert attempted >= 2 and failed == 0
+
+
+def test_workbooks_real_generator(capsys, tmp_path):
+    workbooks = pytest.importorskip("pedthrow_workbooks")
+    if not hasattr(workbooks, "write_workbooks"):
+        pytest.skip("pedthrow_workbooks.write_workbooks not written yet")
+    data = run_json(["workbooks", str(tmp_path / "out")], capsys)
+    assert data["files"]
+    for name in data["files"]:
+        assert Path(name).read_bytes()[:2] == b"PK"  # an .xlsx is a zip
