@@ -13,6 +13,7 @@ unit always follows the system. Angles are in degrees, ``g`` is always in m/s^2,
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass, field
 
@@ -124,10 +125,6 @@ class ModelParameter:
     rule: str  # key of _RULES
     option: str  # the command-line option
 
-    def valid(self, units: Units) -> str:
-        unit = units.of(self.kind)
-        return _RULES[self.rule][1] + (f" {unit}" if unit else "")
-
 
 MODEL_PARAMETERS = (
     ModelParameter("theta", "launch angle", "angle", "angle", "--theta"),
@@ -156,7 +153,8 @@ def parse_number(text, parameter: str, rule: str = "any", unit: str = "") -> flo
     pedthrow_calc.calc.InputError: --theta: must be a number with -90 < value < 90 deg (got '95')
     """
     check, valid = _RULES[rule]
-    valid = valid + (f" {unit}" if unit else "")
+    if unit:
+        valid += f" in {unit}" if rule == "any" else f" {unit}"
     try:
         value = float(text.strip().replace(",", ".") if isinstance(text, str) else text)
     except (TypeError, ValueError):
@@ -539,7 +537,7 @@ def compute_hill_fp(release_speed, slide, *, units: Units, height=None) -> dict:
         uncorrected = pt.hill_drag(v, s)
     except ValueError as exc:
         raise core_error(exc, units, names) from None
-    h_used = kwargs.get("h", 0.1)
+    h_used = kwargs.get("h", inspect.signature(pt.hill_fp).parameters["h"].default)
     return {
         "command": "hill-fp",
         "pedthrow_version": pt.__version__,

@@ -29,7 +29,7 @@ __all__ = ["CalculatorForm", "FormResult", "FIELDS", "format_value"]
 WINDOW_PARAMETERS = tuple(p for p in MODEL_PARAMETERS if p.name != "g")
 FIELDS = ("throw",) + tuple(p.name for p in WINDOW_PARAMETERS)
 
-_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 1, "kg": 0, "lb": 0, "deg": 1}
+_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1}
 
 
 def format_value(value, unit: str = "") -> str:
