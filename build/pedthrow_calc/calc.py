@@ -36,6 +36,7 @@ __all__ = [
     "compute_hill_fp",
     "speed_throw_table",
     "VALIDATED_SPEED",
+    "format_value",
 ]
 
 VALIDATED_SPEED = 25.0
@@ -43,6 +44,22 @@ VALIDATED_SPEED = 25.0
 
 SPEED_UNIT_NAMES = tuple(UNIT_SYSTEMS)
 LENGTH_UNIT_NAMES = tuple(LENGTH_UNITS)
+
+
+_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1,
+             "s": 3, "": 3, "m/s^2": 2}
+
+
+def format_value(value, unit: str = "") -> str:
+    """A value for display, with the decimals its unit deserves; ``"n/a"`` for None/NaN.
+
+    >>> format_value(15.448, "m/s"), format_value(55.61, "km/h"), format_value(None)
+    ('15.45 m/s', '55.6 km/h', 'n/a')
+    """
+    if value is None or not math.isfinite(value):
+        return "n/a"
+    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
+    return f"{text} {unit}" if unit else text
 
 
 class InputError(ValueError):

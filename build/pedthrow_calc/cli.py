@@ -26,8 +26,11 @@ from .calc import (
     compute_rest_gap,
     compute_speed,
     compute_throw,
+    format_value,
     speed_throw_table,
 )
+
+fmt = format_value
 
 __all__ = ["main", "build_parser"]
 
@@ -297,18 +300,6 @@ def build_parser() -> Parser:
 
 
 # ---------------------------------------------------------------------------- formatting
-
-_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1,
-             "s": 3, "": 3, "m/s^2": 2}
-
-
-def fmt(value, unit: str = "") -> str:
-    """A value for the text tables, with the number of decimals its unit deserves."""
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return "n/a"
-    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
-    return f"{text} {unit}" if unit else text
-
 
 def _units_of(args) -> Units:
     return Units.from_names(args.units, args.length_units)

@@ -19,6 +19,7 @@ from .calc import (
     SpeedCase,
     Units,
     compute_speed,
+    format_value,
     parameters_for_display,
     parse_number,
 )
@@ -28,16 +29,6 @@ __all__ = ["CalculatorForm", "FormResult", "FIELDS", "format_value"]
 # The window offers every model parameter but g (9.81 m/s^2 is not a reconstruction choice).
 WINDOW_PARAMETERS = tuple(p for p in MODEL_PARAMETERS if p.name != "g")
 FIELDS = ("throw",) + tuple(p.name for p in WINDOW_PARAMETERS)
-
-_DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1}
-
-
-def format_value(value, unit: str = "") -> str:
-    if value is None:
-        return "n/a"
-    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
-    return f"{text} {unit}" if unit else text
-
 
 @dataclass
 class FormResult:
