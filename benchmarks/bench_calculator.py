@@ -79,8 +79,8 @@ def main() -> int:
     report("  ... speed 18.78 --json", [str(ONE_FOLDER), "speed", "18.78", "--json"])
     report("  ... speed 18.78 --png (matplotlib loaded)",
            [str(ONE_FOLDER), "speed", "18.78", "--png", os.devnull])
-    parts = sorted(((size_mb(p), p.name) for p in (folder / "_internal").iterdir()),
-                   reverse=True)[:8]
+    parts = sorted(((size_mb(p), p.name) for p in (folder / "_internal").iterdir()
+                    if not p.is_symlink()), reverse=True)[:8]
     print("  largest parts of the one-folder build: "
           + ", ".join(f"{name} {mb:.0f} MB" for mb, name in parts))
 
