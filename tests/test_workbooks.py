@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -140,29 +141,29 @@ def expected_reconstruction(case: ReconstructionCase) -> Expected:
     v = pt.vehicle_speed(s_p, collision=c, **params)
     e = Expected()
     val = e.values
-    val["vehicle_speed"] = v / S
+    val["impact_speed"] = v / S
     for suffix, f_p in (("_fp_low", 0.7), ("_fp_high", 0.8)):
         low = {**params, "f_p": f_p}
-        val[f"vehicle_speed{suffix}"] = pt.vehicle_speed(s_p, collision=c, **low) / S
+        val[f"impact_speed{suffix}"] = pt.vehicle_speed(s_p, collision=c, **low) / S
         if not _closed_form(s_p, low, c):
-            e.native_na.add(f"vehicle_speed{suffix}")
+            e.native_na.add(f"impact_speed{suffix}")
     closed = _closed_form(s_p, params, c)
     coeff = {k: params[k] for k in ("theta", "h", "f_p", "alpha", "m_c", "m_p")}
-    val["recon_A"] = pt.reconstruction_coefficients(collision=c, x_L=0.0, **coeff).A * (
+    val["coeff_A"] = pt.reconstruction_coefficients(collision=c, x_L=0.0, **coeff).A * (
         math.sqrt(L) / S)
-    val["recon_B"] = pt.reconstruction_coefficients(
+    val["coeff_B"] = pt.reconstruction_coefficients(
         collision=c, x_L=params["x_L"], v_c0=v, **coeff).B / L
-    val["feq"] = pt.feq(v, s_p)
+    val["drag_index"] = pt.feq(v, s_p)
     for key in ("evans-smith", "happer"):
         val[f"index_speed_{key.replace('-', '_')}"] = pt.index_speed(s_p, coefficients=key) / S
-    val["searle_min"] = pt.searle_min_speed(s_p, h=p["h"], mu=p["f_p"]) / S
-    val["searle_max"] = pt.searle_max_speed(s_p, h=p["h"], mu=p["f_p"]) / S
+    val["searle_min_speed"] = pt.searle_min_speed(s_p, h=p["h"], mu=p["f_p"]) / S
+    val["searle_max_speed"] = pt.searle_max_speed(s_p, h=p["h"], mu=p["f_p"]) / S
     val["throw_at_speed"] = pt.throw_distance(v, collision=c, **params) / L
     val["minimum_throw"] = pt.minimum_throw(collision=c, **params) / L
     if not closed:
-        e.native_na |= {"vehicle_speed", "feq", "throw_at_speed"}
+        e.native_na |= {"impact_speed", "drag_index", "throw_at_speed"}
         if isinstance(p["x_L"], pt.BilinearXL):
-            e.native_na.add("recon_B")
+            e.native_na.add("coeff_B")
     if pt.throw_components(0.0, collision=c, **params).v_pRx < 0:
         e.native_na.add("minimum_throw")
     trial = case.trial_speed if case.trial_speed is not None else (
@@ -179,7 +180,7 @@ def expected_reconstruction(case: ReconstructionCase) -> Expected:
     val["curve_speed"] = list(speeds)
     val["curve_throw"] = [None if vx < 0 else s / L for vx, s in zip(curve.v_pRx, curve.s_p,
                                                                       strict=True)]
-    val["pedthrow_version"] = pt.__version__
+    val["model_version"] = pt.__version__
     return e
 
 
@@ -196,7 +197,7 @@ def expected_throw_table(units="km/h", first=10.0, step=5.0, overrides=None) -> 
     for key in ("evans-smith", "happer"):
         e.values[f"index_throw_{key.replace('-', '_')}"] = list(
             pt.index_throw_distance(speeds * S, coefficients=key) / L)
-    e.values["pedthrow_version"] = pt.__version__
+    e.values["model_version"] = pt.__version__
     return e
 
 
@@ -215,7 +216,7 @@ def expected_paper_tables() -> Expected:
     e.values["table2_x_L_implied"] = [r.B - c.B for r, _, c in coeffs]
     e.values["table2_alpha_implied"] = [c.A_p * (p["m_c"] + p["m_p"]) / (r.A * p["m_c"])
                                         for r, p, c in coeffs]
-    e.values["pedthrow_version"] = pt.__version__
+    e.values["model_version"] = pt.__version__
     return e
 
 
@@ -235,10 +236,10 @@ def expected_friction(units="m/s", rows=None, height=None) -> Expected:
             drag.append(None)
             corrected.append(None)
     e = Expected()
-    e.values["hill_drag"], e.values["hill_fp"] = drag, corrected
-    e.values["mean_hill_drag"] = float(np.mean([d for d in drag if d is not None]))
-    e.values["mean_hill_fp"] = float(np.mean([d for d in corrected if d is not None]))
-    e.values["pedthrow_version"] = pt.__version__
+    e.values["drag_eq19"], e.values["drag_eq21"] = drag, corrected
+    e.values["mean_drag_eq19"] = float(np.mean([d for d in drag if d is not None]))
+    e.values["mean_drag_eq21"] = float(np.mean([d for d in corrected if d is not None]))
+    e.values["model_version"] = pt.__version__
     return e
 
 
@@ -392,12 +393,24 @@ def test_every_udf_cell_has_a_named_native_twin(generated, key):
         assert all(not UDF_CALL.search(formulas[c]) for c in twin), f"{name}_native uses a UDF"
 
 
+def test_no_defined_name_is_also_a_function_name(generated):
+    # OOXML stores an add-in function call like a defined name, so a workbook name equal to
+    # a UDF's (names are case-insensitive) would shadow it: LibreOffice already misreads
+    # VEHICLE_SPEED(...) as the name vehicle_speed (Err:509). Hence impact_speed, not
+    # vehicle_speed, for the speed cell.
+    functions = {n.upper() for n in UDF_NAMES} | {n.upper() for n in EXCEL_FUNCTIONS or {}}
+    for gen in generated.values():
+        names = {n.upper() for n in openpyxl.load_workbook(gen.path).defined_names}
+        assert not names & functions
+
+
 def test_reconstruction_names_inputs_validations_notes(generated):
     wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
     ws = wb["Reconstruction"]
-    for name in ("vehicle_speed", "vehicle_speed_native", "recon_A", "recon_A_native",
-                 "recon_B", "recon_B_native", "feq", "feq_native", "index_speed_happer_native",
-                 "searle_min_native", "searle_max_native", "native_status"):
+    for name in ("impact_speed", "impact_speed_native", "coeff_A", "coeff_A_native",
+                 "coeff_B", "coeff_B_native", "drag_index", "drag_index_native",
+                 "index_speed_happer_native", "searle_min_speed_native",
+                 "searle_max_speed_native", "native_status"):
         assert name in wb.defined_names
         assert wb.defined_names[name].localSheetId is None  # workbook-scoped
     inputs = [n for n in wb.defined_names if n.startswith("input_")]
@@ -422,12 +435,12 @@ def test_reconstruction_names_inputs_validations_notes(generated):
     (_, f_p), = _cells_of(wb, "input_f_p")
     assert f"{f_p}>0" in validated[f_p].formula1 and "used_phi" in validated[f_p].formula1
     # Formulas are locked, the sheet is protected without a password.
-    for name in ("vehicle_speed", "vehicle_speed_native", "used_theta", "eq17_speed_si"):
+    for name in ("impact_speed", "impact_speed_native", "used_theta", "eq17_speed_si"):
         assert ws[_cells_of(wb, name)[0][1]].protection.locked is True
     assert ws.protection.sheet is True and not ws.protection.password
     # Number formats: speeds to 0.1, A and B to 0.01 like Table 2.
-    assert ws[_cells_of(wb, "vehicle_speed")[0][1]].number_format == "0.0"
-    assert ws[_cells_of(wb, "recon_A_native")[0][1]].number_format == "0.00"
+    assert ws[_cells_of(wb, "impact_speed")[0][1]].number_format == "0.0"
+    assert ws[_cells_of(wb, "coeff_A_native")[0][1]].number_format == "0.00"
 
 
 def test_every_sheet_is_protected_and_printable(generated):
@@ -635,22 +648,27 @@ def _allowed_errors(wb, gen: Generated):
         for cell, want in zip(_cells_of(wb, "curve_throw_native"), throws, strict=True):
             if want is None:
                 allowed.add(cell)
-    if "vehicle_speed_native" in {f"{b}_native" for b in gen.expected.native_na}:
+    if "impact_speed_native" in {f"{b}_native" for b in gen.expected.native_na}:
         allowed |= set(_cells_of(wb, "marker_speed"))
     return allowed
 
 
 # -- LibreOffice: the independent engine ---------------------------------------------------
-@pytest.fixture(scope="session")
-def libreoffice_values(generated, tmp_path_factory):
-    """Each generated workbook opened, recalculated and saved by LibreOffice Calc (one
-    LibreOffice start for all), read back with openpyxl: {key: workbook with values}."""
+def _require_libreoffice():
+    """Skip where LibreOffice is missing on a developer's machine; in CI, fail."""
     if libreoffice.soffice() is None:
         if os.environ.get("CI"):
             pytest.fail("LibreOffice (soffice) is missing in CI: .ci/run installs "
                         "libreoffice-calc-nogui")
         pytest.skip("LibreOffice (soffice) is not installed (apt-get install "
                     "libreoffice-calc-nogui); CI runs this test")
+
+
+@pytest.fixture(scope="session")
+def libreoffice_values(generated, tmp_path_factory):
+    """Each generated workbook opened, recalculated and saved by LibreOffice Calc (one
+    LibreOffice start for all), read back with openpyxl: {key: workbook with values}."""
+    _require_libreoffice()
     out_dir = tmp_path_factory.mktemp("libreoffice")
     keys = list(generated)
     outputs = libreoffice.convert([generated[k].path for k in keys], out_dir)
@@ -700,7 +718,25 @@ def test_libreoffice_no_native_cell_is_an_error(generated, libreoffice_values, k
               if cell not in udf_cells and cell not in allowed and _is_error(values[cell])}
     assert not errors
     # Without the add-in the UDF cells are errors: proof that no value was made up.
-    assert all(_is_error(values[cell]) for cell in udf_cells)
+    assert all(_is_error(values[cell]) for cell in udf_cells - blank)
+
+
+def test_render_command_prints_the_reconstruction_to_pdf_and_png(tmp_path):
+    _require_libreoffice()
+    if shutil.which("pdftoppm") is None and not os.environ.get("CI"):
+        pytest.skip("pdftoppm (poppler-utils) is not installed; CI runs this test")
+    done = subprocess.run([sys.executable, "-m", "pedthrow_workbooks.render", str(tmp_path)],
+                          capture_output=True, text=True, check=False, timeout=300)
+    assert done.returncode == 0, done.stderr
+    printed = [Path(line) for line in done.stdout.split()]
+    pdf = tmp_path / "pedthrow-reconstruction.pdf"
+    first = tmp_path / "pedthrow-reconstruction-1.png"
+    assert pdf in printed and first in printed
+    assert pdf.read_bytes().startswith(b"%PDF")
+    png = first.read_bytes()
+    assert png.startswith(b"\x89PNG")
+    width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    assert width > height > 500  # an A4 landscape page at 110 dpi: 1286 x 909
 
 
 def test_libreoffice_status_line_explains_the_missing_closed_form(generated,

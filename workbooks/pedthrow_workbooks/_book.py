@@ -104,7 +104,8 @@ def header_row(ws: Worksheet, row: int, labels: list[str], col: int = 1) -> None
         cell.fill = HEADER_FILL
         cell.border = BOX
         cell.alignment = Alignment(wrap_text=True, vertical="center")
-
+    if any(len(str(label)) > 12 for label in labels):
+        ws.row_dimensions[row].height = 30
 
 def section(ws: Worksheet, row: int, text: str) -> None:
     cell = ws.cell(row, 1, text)
@@ -184,12 +185,13 @@ def print_setup(ws: Worksheet, area: str, *, landscape: bool = True, title_rows:
     ws.sheet_properties.pageSetUpPr.fitToPage = True
     ws.print_options.gridLines = False
     ws.page_margins.left = ws.page_margins.right = 0.5
-    ws.page_margins.top = ws.page_margins.bottom = 0.6
+    ws.page_margins.top = ws.page_margins.bottom = 0.75
+    ws.page_margins.header = ws.page_margins.footer = 0.3
     if title_rows:
         ws.print_title_rows = title_rows
     ws.oddHeader.left.text = "&A"
     ws.oddHeader.right.text = f"pedthrow {pt.__version__}"
-    ws.oddFooter.left.text = "Brach & Han (2001), SAE 2001-01-0898"
+    ws.oddFooter.left.text = "Brach && Han (2001), SAE 2001-01-0898"  # && prints one &
     ws.oddFooter.right.text = "page &P of &N"
 
 

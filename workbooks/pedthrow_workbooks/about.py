@@ -128,8 +128,8 @@ def about_sheet(book: Book, rows, *, closed_form_note: bool = False) -> None:
     ws[f"A{r}"] = "pedthrow version: add-in / this workbook"
     formula_cell(ws, f"B{r}", "PEDTHROW_VERSION()", UDF_FILL)
     formula_cell(ws, f"C{r}", f'="{pt.__version__}"', NATIVE_FILL)
-    book.name("pedthrow_version", ws, f"B{r}")
-    book.name("pedthrow_version_native", ws, f"C{r}")
+    book.name("model_version", ws, f"B{r}")
+    book.name("model_version_native", ws, f"C{r}")
     r += 1
     ws[f"A{r}"] = "A different version in the add-in column means the add-in and the template "
     ws[f"A{r}"].font = NOTE

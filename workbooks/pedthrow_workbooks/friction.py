@@ -119,13 +119,13 @@ def build(book: Book, *, units: str = "m/s", rows: list[tuple[float, float]] | N
             formula_cell(ws, f"{col}{r}", formula, fill, FMT_FACTOR)
         r += 1
     last = r - 1
-    for key, col in (("release_speed", "A"), ("slide", "B"), ("hill_drag", "C"),
-                     ("hill_drag_native", "D"), ("hill_fp", "E"), ("hill_fp_native", "F")):
+    for key, col in (("release_speed", "A"), ("slide", "B"), ("drag_eq19", "C"),
+                     ("drag_eq19_native", "D"), ("drag_eq21", "E"), ("drag_eq21_native", "F")):
         nm(key, ws, f"{col}{first}:{col}{last}")
     ws[f"A{r}"] = "Mean of the tests"
     ws[f"A{r}"].font = BOLD
-    for col, key in (("C", "mean_hill_drag"), ("D", "mean_hill_drag_native"),
-                     ("E", "mean_hill_fp"), ("F", "mean_hill_fp_native")):
+    for col, key in (("C", "mean_drag_eq19"), ("D", "mean_drag_eq19_native"),
+                     ("E", "mean_drag_eq21"), ("F", "mean_drag_eq21_native")):
         fill = UDF_FILL if col in "CE" else NATIVE_FILL
         formula_cell(ws, f"{col}{r}", f"AVERAGE({col}{first}:{col}{last})", fill, FMT_FACTOR)
         nm(key, ws, f"{col}{r}")
@@ -164,9 +164,9 @@ def build(book: Book, *, units: str = "m/s", rows: list[tuple[float, float]] | N
 
 
 ABOUT_ROWS = [
-    ("hill_drag / hill_drag_native", "Hill's drag factor, uncorrected", "Eq 19"),
-    ("hill_fp / hill_fp_native", "Drag factor corrected for the ground impact", "Eq 21"),
-    ("mean_hill_drag / _native, mean_hill_fp / _native", "Means over the tests",
+    ("drag_eq19 / drag_eq19_native", "Hill's drag factor, uncorrected", "Eq 19"),
+    ("drag_eq21 / drag_eq21_native", "Drag factor corrected for the ground impact", "Eq 21"),
+    ("mean_drag_eq19 / _native, mean_drag_eq21 / _native", "Means over the tests",
      "Eqs 19, 21"),
 ]
 

@@ -13,8 +13,10 @@ from dataclasses import dataclass
 import pedthrow as pt
 from openpyxl.chart import Reference, ScatterChart, Series
 from openpyxl.chart.marker import Marker
+from openpyxl.chart.shapes import GraphicalProperties
 from openpyxl.chart.text import RichText
 from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties
+from openpyxl.worksheet.pagebreak import Break
 
 from . import native
 from ._book import (
@@ -168,7 +170,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     ws[f"A{r}"] = "Collision type"
     ws[f"C{r}"] = "-"
     formula_cell(ws, f"D{r}", 'IF(is_wrap,"wrap","forward")')
-    ws[f"H{r}"] = "wrap (adult) or forward (child forward projection)"
+    ws[f"H{r}"] = "wrap (adult) or forward (child)"
     nm("input_collision", ws, f"B{r}")
     validate(ws, f"B{r}", kind="list", formula1='"wrap,forward"', title="Collision type",
              message="wrap or forward.")
@@ -222,18 +224,18 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         k="launch_ratio", sin_theta="sin_theta", cos_theta="cos_theta", sin_phi="sin_phi",
         cos_phi="cos_phi",
     )
-    speed_native = "(vehicle_speed_native*speed_factor)"
+    speed_native = "(impact_speed_native*speed_factor)"
     ok = "native_domain_ok"
     results = [
         (
-            "vehicle_speed", "Vehicle impact speed v_c0",
+            "impact_speed", "Vehicle impact speed v_c0",
             f"VEHICLE_SPEED(input_throw,{model_args})",
             f"IF({ok},IF(native_closed_form,eq17_speed_si/speed_factor,NA()),NA())",
-            "=speed_unit", FMT_SPEED, "UDF: Eqs 1-10 inverted; built-in: Eq 17",
-            "The reconstruction. Built-in: see the closed-form status below.",
+            "=speed_unit", FMT_SPEED, "Eqs 1-10 / Eq 17",
+            "UDF: exact inverse of Eqs 1-10; built-in: Eq 17 (status below)",
         ),
         (
-            "vehicle_speed_fp_low", "  ... with f_p = 0.70 (Table 1 low)",
+            "impact_speed_fp_low", "  ... with f_p = 0.70 (Table 1 low)",
             "VEHICLE_SPEED(input_throw,input_collision,input_theta,input_h,f_p_low,"
             "input_alpha,input_phi,input_x_L,input_m_c,input_m_p,input_mu,input_units)",
             f"IF({ok},IF(native_closed_form_fp_low,eq17_speed_fp_low_si/speed_factor,NA()),"
@@ -242,7 +244,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
             "Table 1's range of f_p: quote the speed as a range.",
         ),
         (
-            "vehicle_speed_fp_high", "  ... with f_p = 0.80 (Table 1 high)",
+            "impact_speed_fp_high", "  ... with f_p = 0.80 (Table 1 high)",
             "VEHICLE_SPEED(input_throw,input_collision,input_theta,input_h,f_p_high,"
             "input_alpha,input_phi,input_x_L,input_m_c,input_m_p,input_mu,input_units)",
             f"IF({ok},IF(native_closed_form_fp_high,eq17_speed_fp_high_si/speed_factor,NA()),"
@@ -250,7 +252,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
             "=speed_unit", FMT_SPEED, "as above", "",
         ),
         (
-            "recon_A", "Reconstruction coefficient A",
+            "coeff_A", "Reconstruction coefficient A",
             "RECON_A(input_collision,input_theta,input_h,input_f_p,input_alpha,input_m_c,"
             "input_m_p,input_units)",
             f"IF({ok},eq17_A_si*SQRT(length_factor)/speed_factor,NA())",
@@ -258,15 +260,15 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
             "v_c0 = A sqrt(s_p - B), Eq 17",
         ),
         (
-            "recon_B", "Reconstruction offset B = x_L + f_p h",
-            "RECON_B(input_collision,input_h,input_f_p,input_x_L,vehicle_speed,input_units)",
+            "coeff_B", "Reconstruction offset B = x_L + f_p h",
+            "RECON_B(input_collision,input_h,input_f_p,input_x_L,impact_speed,input_units)",
             f"IF({ok},(IF(xl_fig3,{native.x_l_expr(speed_native, P)},xl_const)"
             "+used_f_p*used_h)/length_factor,NA())",
             "=length_unit", FMT_COEFF, "Eq 16", "Fig 3 x_L at the vehicle speed",
         ),
         (
-            "feq", "Throw-distance drag index f_eq",
-            "FEQ(vehicle_speed,input_throw,input_units)",
+            "drag_index", "Throw-distance drag index f_eq",
+            "FEQ(impact_speed,input_throw,input_units)",
             f"IF({ok},{speed_native}^2/(2*g_si*used_throw),NA())",
             "-", FMT_FACTOR, "Eq 13", "v_c0^2 / (2 g s_p), at the vehicle speed",
         ),
@@ -285,7 +287,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
             "=speed_unit", FMT_SPEED, "Eq 12", "c1 = 1/3.53^2 s^2/m, c2 = 0.72 m/s",
         ),
         (
-            "searle_min", "Searle minimum launch speed",
+            "searle_min_speed", "Searle minimum launch speed",
             "SEARLE_MIN(input_throw,searle_h,used_f_p,input_units)",
             "IF(used_throw<used_f_p*used_h,NA(),SQRT(2*used_f_p*g_si*(used_throw-used_f_p"
             "*used_h)/(1+used_f_p^2)))/speed_factor",
@@ -293,7 +295,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
             "Launch speed, tan θ = μ; μ = f_p, H = h",
         ),
         (
-            "searle_max", "Searle maximum launch speed",
+            "searle_max_speed", "Searle maximum launch speed",
             "SEARLE_MAX(input_throw,searle_h,used_f_p,input_units)",
             "IF(used_throw<used_f_p*used_h,NA(),SQRT(2*used_f_p*g_si*(used_throw-used_f_p"
             "*used_h)))/speed_factor",
@@ -301,7 +303,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         ),
         (
             "throw_at_speed", "Throw at the vehicle speed (check)",
-            f"THROW_DISTANCE(vehicle_speed,{model_args})",
+            f"THROW_DISTANCE(impact_speed,{model_args})",
             f"IF({ok},{native.throw_expr(speed_native, P)},NA())/length_factor",
             "=length_unit", FMT_LENGTH, "Eqs 1-10", "Equals the measured throw",
         ),
@@ -326,6 +328,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         r += 1
     ws[f"A{r}"] = "Built-in column, closed form"
     ws[f"A{r}"].font = BOLD
+    ws[f"A{r}"].alignment = WRAP
     formula_cell(ws, f"B{r}", _status_formula(ok, native.shortest_eq17_throw_expr(P)))
     ws.merge_cells(f"B{r}:H{r}")
     ws[f"B{r}"].alignment = WRAP
@@ -334,6 +337,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     r += 2
 
     # ---- trial speed: the forward model with every intermediate --------------------------
+    trial_section = r
     section(ws, r, "Forward model at a trial speed (Eqs 1-10, any grade)")
     header_row(ws, r + 1, ["Quantity", "Add-in (UDF)", "Built-in formulas", "Unit", "Equation",
                            "Note"])
@@ -389,7 +393,9 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     ws[f"E{r}"] = "Eq 1"
     ws[f"F{r}"] = "#N/A if the body lands moving backwards (steep uphill): use the add-in"
     ws[f"F{r}"].font = NOTE
-    r += 2
+    r += 1
+    chart_anchor = f"A{r}"
+    r += 20  # the chart's rows
     print_end = r - 1
 
     # ---- constants and derived values -----------------------------------------------------
@@ -470,7 +476,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         ]
     constants += [
         ("marker_throw", "Chart: case throw", "=input_throw", "=length_unit", ""),
-        ("marker_speed", "Chart: case speed", "=IFERROR(vehicle_speed,vehicle_speed_native)",
+        ("marker_speed", "Chart: case speed", "=IFERROR(impact_speed,impact_speed_native)",
          "=speed_unit", "add-in if loaded, else built-in"),
         ("curve_step", "Chart: speed step",
          "=" + native.unit_factor_expr(units_ref, {u: repr(s) for u, s in CURVE_STEPS.items()}),
@@ -513,7 +519,7 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     chart.style = 13
     chart.x_axis.title = f"Throw distance s_p [{pt.units.UNIT_SYSTEMS[case.units]['length']}]"
     chart.y_axis.title = f"Impact speed v_c0 [{case.units}]"
-    chart.height, chart.width = 9.5, 16
+    chart.height, chart.width = 9.5, 17
     curve = Series(
         Reference(ws, min_col=1, min_row=first, max_row=last),
         Reference(ws, min_col=2, min_row=first, max_row=last),
@@ -521,6 +527,8 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     )
     curve.marker = Marker(symbol="none")
     curve.smooth = False
+    curve.graphicalProperties.line.solidFill = "1F4E79"
+    curve.graphicalProperties.line.width = 22000  # EMU, about 1.7 pt
     chart.series.append(curve)
     marker_row = book.names["marker_speed"].split("$")[-1]
     throw_row = book.names["marker_throw"].split("$")[-1]
@@ -530,17 +538,21 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         title="This case",
     )
     point.marker = Marker(symbol="circle", size=9)
+    point.marker.graphicalProperties = GraphicalProperties(solidFill="C00000")
+    point.marker.graphicalProperties.line.solidFill = "C00000"
     point.graphicalProperties.line.noFill = True
     chart.series.append(point)
+    chart.scatterStyle = "lineMarker"
     chart.x_axis.delete = False
     chart.y_axis.delete = False
     chart.legend.position = "b"
     _axis_font(chart)
-    ws.add_chart(chart, "J5")
+    ws.add_chart(chart, chart_anchor)
 
-    widths(ws, {"A": 44, "B": 14, "C": 16, "D": 12, "E": 22, "F": 12, "G": 12, "H": 46})
+    widths(ws, {"A": 42, "B": 13, "C": 15, "D": 11, "E": 18, "F": 11, "G": 11, "H": 36})
     protect(ws)
-    print_setup(ws, f"A1:S{print_end}")
+    print_setup(ws, f"A1:H{print_end}")
+    ws.row_breaks.append(Break(id=trial_section - 1))
     ws.freeze_panes = "A5"
 
 
@@ -579,14 +591,14 @@ def _axis_font(chart) -> None:
 
 
 ABOUT_ROWS = [
-    ("vehicle_speed", "Vehicle impact speed", "Eqs 1-10 inverted exactly (add-in); Eq 17 with "
+    ("impact_speed", "Vehicle impact speed", "Eqs 1-10 inverted exactly (add-in); Eq 17 with "
      "Eqs 15, 16, 18 (built-in, where exact)"),
-    ("vehicle_speed_fp_low / _fp_high", "Speed at the ends of Table 1's f_p range", "as above"),
-    ("recon_A", "Reconstruction coefficient A", "Eqs 15, 18"),
-    ("recon_B", "Reconstruction offset B = x_L + f_p h", "Eq 16, x_L of Fig 3"),
-    ("feq", "Throw-distance drag index", "Eq 13"),
+    ("impact_speed_fp_low / _fp_high", "Speed at the ends of Table 1's f_p range", "as above"),
+    ("coeff_A", "Reconstruction coefficient A", "Eqs 15, 18"),
+    ("coeff_B", "Reconstruction offset B = x_L + f_p h", "Eq 16, x_L of Fig 3"),
+    ("drag_index", "Throw-distance drag index", "Eq 13"),
     ("index_speed_evans_smith / _happer", "Empirical index speeds", "Eq 12 solved for v_c0"),
-    ("searle_min / searle_max", "Searle's bounds on the launch speed",
+    ("searle_min_speed / searle_max_speed", "Searle's bounds on the launch speed",
      "Searle & Searle (1983), SAE 831622"),
     ("throw_at_speed", "Throw at the reconstructed speed (round trip)", "Eqs 1-10"),
     ("minimum_throw", "Shortest throw with a speed (v_c0 = 0)", "Eqs 1-10"),

@@ -1,0 +1,59 @@
+"""``python -m pedthrow_workbooks.render DIR``: the Reconstruction template as a person sees
+it, printed by LibreOffice to PDF and rasterized to PNG by pdftoppm (poppler-utils).
+
+Writes ``DIR/pedthrow-reconstruction.xlsx``, ``.pdf`` (the print set-up of every sheet) and
+``DIR/pedthrow-reconstruction-N.png`` (one per page), and prints their paths. LibreOffice has
+no pedthrow add-in, so the add-in column shows #NAME? and the built-in column the numbers:
+the rendering shows the workbook as it is where the add-in is not installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from . import libreoffice, reconstruction
+
+__all__ = ["render"]
+
+
+def render(directory, *, dpi: int = 110) -> list[Path]:
+    """Write, print and rasterize the Reconstruction template; returns [xlsx, pdf, png...]."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    xlsx = directory / "pedthrow-reconstruction.xlsx"
+    reconstruction.write(xlsx)
+    (pdf,) = libreoffice.convert([xlsx], directory, "pdf")
+    pdftoppm = shutil.which("pdftoppm")
+    if pdftoppm is None:
+        raise FileNotFoundError("pdftoppm is not installed: apt-get install poppler-utils")
+    prefix = directory / "pedthrow-reconstruction"
+    for old in directory.glob("pedthrow-reconstruction-*.png"):
+        old.unlink()
+    subprocess.run([pdftoppm, "-png", "-r", str(dpi), str(pdf), str(prefix)], check=True,
+                   capture_output=True, timeout=120)
+    pngs = sorted(directory.glob("pedthrow-reconstruction-*.png"))
+    return [xlsx, pdf, *pngs]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pedthrow_workbooks.render",
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument("directory", metavar="DIR")
+    parser.add_argument("--dpi", type=int, default=110, help="PNG resolution (default 110)")
+    args = parser.parse_args(argv)
+    try:
+        paths = render(args.directory, dpi=args.dpi)
+    except (OSError, RuntimeError, subprocess.SubprocessError) as exc:
+        print(f"pedthrow_workbooks.render: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
