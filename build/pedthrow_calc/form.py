@@ -82,7 +82,7 @@ class CalculatorForm:
     def preset_hint(self, name: str) -> str:
         """What an empty field means, e.g. ``"preset 5.9"``."""
         if name == "throw":
-            return "required"
+            return "" if self.texts["throw"].strip() else "required"
         value = parameters_for_display(self.collision, {}, self.units)[name]
         if isinstance(value, dict):
             return "preset: Fig 3, speed-dependent"
