@@ -61,10 +61,11 @@ def build(book: Book, *, units: str = "m/s", rows: list[tuple[float, float]] | N
         ws,
         "pedthrow - Friction: pedestrian drag factor from sliding tests",
         [
-            "Enter each test's release speed (horizontal) and slide distance from first ground "
-            "contact to rest. Hill's Eq 19 ignores the ground impact; Eq 21 corrects for it.",
-            f"The example rows are illustrative (slides from Eq 20 with f_p = {EXAMPLE_F_P}, "
-            f"h = {EXAMPLE_H} m, rounded to 1 cm): replace them with your tests.",
+            "Enter each test's horizontal release speed and slide from first ground contact to "
+            "rest.",
+            "Hill's Eq 19 ignores the impact with the ground; Eq 21 corrects for it.",
+            f"Example rows: illustrative (slides from Eq 20, f_p = {EXAMPLE_F_P}, "
+            f"h = {EXAMPLE_H} m, to 1 cm); replace them with your tests.",
         ],
     )
     section(ws, r, "Settings")
@@ -158,7 +159,7 @@ def build(book: Book, *, units: str = "m/s", rows: list[tuple[float, float]] | N
         ws[f"B{r}"].fill = CONST_FILL
         nm(key, ws, f"B{r}")
         r += 1
-    widths(ws, [22, 18, 18, 18, 18, 18])
+    widths(ws, [36, 16, 18, 18, 18, 18])
     protect(ws)
     print_setup(ws, f"A1:F{print_end}", landscape=False)
 

@@ -13,6 +13,7 @@ from ._book import (
     NATIVE_FILL,
     NOTE,
     UDF_FILL,
+    WRAP,
     Book,
     formula_cell,
     header_row,
@@ -70,6 +71,7 @@ def build(book: Book) -> None:
     r += 2
     for symbol, label, printed, key, unit in _TABLE_1:
         ws[f"A{r}"], ws[f"B{r}"], ws[f"C{r}"], ws[f"F{r}"] = symbol, label, printed, unit
+        ws[f"B{r}"].alignment = ws[f"C{r}"].alignment = WRAP
         for col, collision in (("D", "wrap"), ("E", "forward")):
             if key is None:
                 value = pt.TABLE_1["a_2"]
@@ -151,7 +153,7 @@ def build(book: Book) -> None:
     nm("g_si", ws, f"B{r}")
     for col in "DFG":
         ws.column_dimensions[col].width = 8
-    widths(ws, {"A": 14, "B": 26, "C": 22, "D": 11, "E": 11, "H": 9, "I": 9})
+    widths(ws, {"A": 14, "B": 30, "C": 24, "D": 11, "E": 11, "H": 9, "I": 9})
     for col in "JKLMNOPQR":
         ws.column_dimensions[col].width = 12
     ws.column_dimensions["G"].width = 10

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pedthrow as pt
 from openpyxl.chart import Reference, ScatterChart, Series
 from openpyxl.chart.marker import Marker
+from openpyxl.worksheet.pagebreak import Break
 
 from . import native
 from ._book import (
@@ -77,7 +78,7 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
         ws[f"A{r}"] = label
         input_cell(ws, f"B{r}", value, fmt, note=note)
         ws[f"D{r}"] = unit
-        ws[f"J{r}"] = note
+        ws[f"E{r}"] = note
         nm(key, ws, f"B{r}")
         if key == "input_units":
             validate(ws, f"B{r}", kind="list",
@@ -149,7 +150,6 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
     for i, (_, header, _) in enumerate(columns):
         ws.cell(r, i + 1).value = header
     ws.row_dimensions[r].height = 45
-    header_at = r
     r += 1
     first_row = r
     for i in range(ROWS):
@@ -187,6 +187,9 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
         "moving backwards (steep uphill at low speed): there the add-in column is the model."
     )
     ws[f"A{r}"].font = NOTE
+    ws.row_breaks.append(Break(id=r))  # the chart on a page of its own
+    chart_anchor = f"A{r + 2}"
+    r += 24  # the chart's rows
     print_end = r
     r += 2
 
@@ -250,28 +253,30 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
     length = pt.units.UNIT_SYSTEMS[units]["length"]
     chart.x_axis.title = f"Impact speed v_c0 [{units}]"
     chart.y_axis.title = f"Throw distance s_p [{length}]"
-    chart.height, chart.width = 10, 18
+    chart.height, chart.width = 11, 20
     xs = Reference(ws, min_col=1, min_row=first_row, max_row=last_row)
-    for col, title, dash in ((3, "Wrap (adult), Eqs 1-10", None),
-                             (5, "Forward projection (child), Eqs 1-10", None),
-                             (7, "Eq 12, Evans & Smith", "dash"),
-                             (9, "Eq 12, Happer et al.", "sysDot")):
+    for col, title, dash, color in ((3, "Wrap (adult), Eqs 1-10", None, "1F4E79"),
+                                    (5, "Forward projection (child), Eqs 1-10", None, "C55A11"),
+                                    (7, "Eq 12, Evans & Smith", "dash", "7F7F7F"),
+                                    (9, "Eq 12, Happer et al.", "sysDot", "7F7F7F")):
         series = Series(Reference(ws, min_col=col, min_row=first_row, max_row=last_row), xs,
                         title=title)
         series.marker = Marker(symbol="none")
         series.smooth = False
+        series.graphicalProperties.line.solidFill = color
+        series.graphicalProperties.line.width = 22000  # EMU, about 1.7 pt
         if dash:
             series.graphicalProperties.line.dashStyle = dash
         chart.series.append(series)
     chart.x_axis.delete = False
     chart.y_axis.delete = False
     chart.legend.position = "b"
-    ws.add_chart(chart, f"K{header_at}")
+    ws.add_chart(chart, chart_anchor)
 
     widths(ws, {"A": 26, "B": 14, "C": 14, "D": 14, "E": 14, "F": 14, "G": 14, "H": 14,
                 "I": 14, "J": 26})
     protect(ws)
-    print_setup(ws, f"A1:T{print_end}")
+    print_setup(ws, f"A1:J{print_end}")
     ws.freeze_panes = "A5"
 
 
