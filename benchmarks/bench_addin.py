@@ -4,10 +4,11 @@
 
 Two figures per function, the minimum over repeats (the machine's noise only adds):
 
-* the cost of a single-cell call beyond the core's own: the UDF called as Excel calls it
-  (floats and Nones) with the core replaced by a function that returns the core's result
-  for those arguments, computed once beforehand; so what remains is the add-in's reading,
-  unit conversion and error mapping. The whole call and the core call are printed too.
+* the cost of a single-cell call beyond the core's own: the UDF called as xlwings calls it
+  (each given argument a 1x1 list, omitted ones None) with the core replaced by a function
+  that returns the core's result for those arguments, computed once beforehand; so what
+  remains is the add-in's reading, unit conversion and error mapping. The whole call and
+  the core call are printed too.
 * a 10,000-row column (a 2-D list of one-element rows, as xlwings passes a range) through
   one call, against the core's time for the same numpy array.
 
@@ -33,8 +34,15 @@ def best(function, number, repeat=7):
     return min(timeit.repeat(function, number=number, repeat=repeat)) / number
 
 
+def as_xlwings_passes(args):
+    """With ``ndim=2`` xlwings hands every given argument over as a 1x1 list of rows and an
+    omitted one as None."""
+    return [None if a is None else [[a]] for a in args]
+
+
 def single_cell(name, excel_args, core_call):
     """(whole UDF call, core call, UDF minus core via the stand-in), in seconds."""
+    excel_args = as_xlwings_passes(excel_args)
     function = udfs.EXCEL_FUNCTIONS[name]
     udf = function.udf
     result = core_call()
@@ -70,7 +78,7 @@ def main():
     print("\nsingle-cell call            whole UDF      core   UDF beyond core (target 50 us)")
     for name, args, core in cases:
         whole, core_time, python_side = single_cell(name, args, core)
-        label = f"{name}({len([a for a in args if a is not None])} args)"
+        label = f"{name}({sum(a is not None for a in args)} args)"
         print(f"  {label:24s} {whole * 1e6:8.1f} us {core_time * 1e6:7.1f} us "
               f"{python_side * 1e6:9.1f} us")
 

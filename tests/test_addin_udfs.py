@@ -252,6 +252,33 @@ def test_broadcasting_like_excel():
     assert short[2] == "#N/A" and "beyond the end" in short[2].reason
 
 
+SINGLE_CALLS = [
+    ("THROW_DISTANCE", [12.0, "forward", 3.0, 0.5, 0.7, 1.1, -1.0, 0.2, 1300.0, 35.0, 0.6,
+                        "mph"]),
+    ("VEHICLE_SPEED", [18.78, None, None, None, None, None, None, None, None, None, None,
+                       "km/h"]),
+    ("THROW_DETAILS", [12.0]),
+    ("THROW_DISTANCE", [-1.0]),
+    ("FEQ", [12.0, "x"]),
+    ("RECON_B", ["wrap"]),
+]
+
+
+@pytest.mark.parametrize("name, args", SINGLE_CALLS)
+def test_one_by_one_ranges_are_single_cells(name, args):
+    """xlwings (ndim=2) passes a single cell as [[x]]: the same value (or error) comes back
+    as a 1x1 range, and from the same single-cell path."""
+    function = EXCEL_FUNCTIONS[name]
+    single = function(*args)
+    ranged = function(*[None if a is None else [[a]] for a in args])
+    if isinstance(single, list):  # THROW_DETAILS: already one row
+        assert ranged == single
+    else:
+        assert ranged == [[single]]
+        assert type(ranged[0][0]) is type(single)
+        assert getattr(ranged[0][0], "reason", None) == getattr(single, "reason", None)
+
+
 def test_one_dimensional_list_is_a_row():
     assert udfs.FEQ([10.0, 20.0], 15.0) == [[pt.feq(10.0, 15.0), pt.feq(20.0, 15.0)]]
     assert udfs.FEQ(np.array([[10.0], [20.0]]), 15.0) == [[pt.feq(10.0, 15.0)],
@@ -309,6 +336,8 @@ def test_one_bad_row_leaves_the_others_computed():
 ])
 def test_the_right_excel_error_with_a_readable_reason(call, code, words):
     result = call()
+    if isinstance(result, list):  # a malformed range in, a 1x1 range out
+        (result,), = result
     assert error_of(result) == code
     assert words in result.reason
 

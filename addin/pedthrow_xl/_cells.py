@@ -29,6 +29,7 @@ __all__ = [
     "EXCEL_ERRORS",
     "ExcelError",
     "Cells",
+    "is_range",
     "read_argument",
     "broadcast",
 ]
@@ -139,6 +140,11 @@ def _text_verdict(value, name: str, choices: dict[str, str]):
     return "", False, value_error(f"{name} must be one of {allowed} (got {_describe(value)})")
 
 
+def is_range(value) -> bool:
+    """True for a range argument (a list of rows, a 1-D list or a numpy array of cells)."""
+    return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim > 0)
+
+
 def _rows(value):
     """A list of rows for a range argument, None for a single value, or an ExcelError."""
     if isinstance(value, np.ndarray):
@@ -166,6 +172,8 @@ def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Ce
         return Cells(None, "" if choices else np.nan, True, None)
     if type(value) is float and choices is None:
         return Cells(None, value, False, None)
+    if type(value) is list and len(value) == 1 and type(value[0]) is list and len(value[0]) == 1:
+        return read_argument(value[0][0], name, choices)  # one cell, as xlwings passes it
     rows = _rows(value)
     if isinstance(rows, ExcelError):
         return Cells(None, np.nan, False, ExcelError(rows, f"{name}: {rows.reason}"))
@@ -174,6 +182,8 @@ def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Ce
             return Cells(None, *_number_verdict(value, name))
         return Cells(None, *_text_verdict(value, name, choices))
     shape = (len(rows), len(rows[0]))
+    if shape == (1, 1):  # a single cell stretches as a 1x1 range does
+        return read_argument(rows[0][0], name, choices)
     flat = list(itertools.chain.from_iterable(rows))
     if choices is None and set(map(type, flat)) <= _FAST_NUMBER_TYPES:
         try:

@@ -18,7 +18,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from pedthrow.units import UNIT_SYSTEMS, from_si, to_si
 
-from ._cells import Cells, ExcelError, broadcast, num_error, read_argument, value_error
+from ._cells import (
+    Cells,
+    ExcelError,
+    broadcast,
+    is_range,
+    num_error,
+    read_argument,
+    value_error,
+)
 
 __all__ = ["Param", "Udf", "Result", "UNIT_CHOICES"]
 
@@ -88,7 +96,10 @@ class Udf:
                                                                       strict=True)]
         shape, cells = broadcast(cells)
         if shape is None:
-            return self._evaluate_single(cells)
+            result = self._evaluate_single(cells)
+            if any(map(is_range, args)):  # 1x1 ranges in: a 1x1 range out
+                result.shape = (1, 1)
+            return result
         n = shape[0] * shape[1]
         flat = [_flatten(c, n) for c in cells]
         errors = np.full(n, None, dtype=object)
@@ -225,13 +236,15 @@ class Udf:
         """Float / 2-D list of floats, booleans and Excel errors, as Excel receives it: one
         cell per input cell for a single output, one row per input cell (row-major) for
         several."""
-        if result.shape is None:
+        if isinstance(result.values, list):  # a single cell
             error = result.errors[0]
             row = [bool(x) if kind == "bool" else x
                    for x, kind in zip(result.values[0], self.outputs, strict=True)]
             if error is not None:
                 row = [error] * len(row)
-            return row[0] if len(row) == 1 else [row]
+            if len(row) > 1:
+                return [row]
+            return row[0] if result.shape is None else [row]
         errors = np.asarray(result.errors, dtype=object)
         bad = ~_usable(errors)
         if len(self.outputs) == 1:
@@ -252,8 +265,8 @@ class Udf:
         cell, in the layout of a single-output call."""
         reasons = np.array(["" if e is None else e.reason for e in result.errors],
                            dtype=object)
-        if result.shape is None:
-            return reasons[0]
+        if isinstance(result.values, list):  # a single cell
+            return reasons[0] if result.shape is None else [[reasons[0]]]
         if len(self.outputs) == 1:
             return reasons.reshape(result.shape).tolist()
         return reasons.reshape(-1, 1).tolist()
