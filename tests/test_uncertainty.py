@@ -334,8 +334,10 @@ def test_sensitivity_low_high_is_one_at_a_time():
     s = pt.sensitivity(S_P, f_p=pt.Uniform(0.7, 0.8), theta=5.9, levels=(0, 100))
     r = s.row("f_p")
     assert (r.low, r.high) == (0.7, 0.8)
-    assert r.speed_low == pt.vehicle_speed(S_P, f_p=0.7, theta=5.9)
-    assert r.speed_high == pt.vehicle_speed(S_P, f_p=0.8, theta=5.9)
+    # 1e-13: the sensitivity solves as an array, the reference as a scalar (same equations,
+    # a few operations in another order).
+    assert r.speed_low == pytest.approx(pt.vehicle_speed(S_P, f_p=0.7, theta=5.9), rel=1e-13)
+    assert r.speed_high == pytest.approx(pt.vehicle_speed(S_P, f_p=0.8, theta=5.9), rel=1e-13)
     with pytest.raises(ValueError, match="finite quantile"):
         pt.sensitivity(S_P, theta=pt.Normal(5.9, 1.0), levels=(0, 100))
     s = pt.sensitivity(S_P, theta=pt.Normal(5.9, 1.0))  # default levels 5/95

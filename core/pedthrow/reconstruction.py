@@ -37,7 +37,6 @@ from ._validation import Checks, finite, finite_nonneg, scalar_or_array
 from .parameters import resolve_parameters
 from .throw import (
     _HARMLESS,
-    _flight_and_slide,
     _safe_parameters,
     _scalar_fast,
     _shape,
@@ -163,26 +162,27 @@ def _scalarize(result):
     return scalar_or_array(np.asarray(result))
 
 
-def _initial_guess(S, p):
-    """Eq 17 on a flat road with x_L evaluated at an Eq-17 speed: exact where its
-    assumptions hold, a close start elsewhere."""
-    f = np.asarray(p["f_p"], float)
-    th = np.radians(np.asarray(p["theta"], float))
-    g = np.asarray(p["g"], float)
-    m_c, m_p = np.asarray(p["m_c"], float), np.asarray(p["m_p"], float)
-    A_p = np.sqrt(2 * f * g / (f**2 * np.sin(th) ** 2 + f * np.sin(2 * th) + np.cos(th) ** 2))
-    A = A_p * (m_c + m_p) / (np.asarray(p["alpha"], float) * m_c)
-    fh = f * np.asarray(p["h"], float)
-    x_L = p["x_L"]
+def _guess(S, c: SimpleNamespace):
+    """Eq 17 with the grade folded into the drag factor and gravity (f_p -> f_p cos(phi) +
+    sin(phi), g -> g cos(phi)) and the bilinear x_L solved piecewise (a quadratic on the
+    ramp): exact where Eq 17's assumptions hold, within a few per cent elsewhere.
+    ``c`` are the kernel's constants (floats or arrays)."""
+    f = c.two_g_forward / (2.0 * c.g)  # f_p cos(phi) + sin(phi)
+    A_p2 = 2.0 * f * c.g_cp / (f * f * c.sn * c.sn + 2.0 * f * c.sn * c.cs + c.cs * c.cs)
+    A = np.sqrt(A_p2) / c.k  # Eq 18: A = A_p (m_c + m_p) / (alpha m_c)
+    rest = S - f * c.h
+    x_L = c.x_L
     if isinstance(x_L, BilinearXL):
-        # Solve v = A sqrt(S - fh - x_L(v)) piecewise: flat, ramp (a quadratic), flat.
-        v_lo = A * np.sqrt(np.maximum(S - fh - x_L.x1, 0.0))
-        v_hi = A * np.sqrt(np.maximum(S - fh - x_L.x2, 0.0))
+        v_lo = A * np.sqrt(np.maximum(rest - x_L.x1, 0.0))
+        v_hi = A * np.sqrt(np.maximum(rest - x_L.x2, 0.0))
         m = x_L.slope
-        c = S - fh - x_L.x1 + m * x_L.v1  # v^2/A^2 + m v - c = 0
-        v_ramp = 2.0 * c / (m + np.sqrt(m * m + 4.0 * np.maximum(c, 0.0) / A**2))
-        return np.where(v_lo <= x_L.v1, v_lo, np.where(v_hi >= x_L.v2, v_hi, v_ramp))
-    return A * np.sqrt(np.maximum(S - fh - np.asarray(x_L, float), 0.0))
+        q = rest - x_L.x1 + m * x_L.v1  # v^2/A^2 + m v - q = 0 on the ramp
+        with np.errstate(divide="ignore", invalid="ignore"):
+            v_ramp = 2.0 * q / (m + np.sqrt(m * m + 4.0 * np.maximum(q, 0.0) / (A * A)))
+        v = np.where(v_lo <= x_L.v1, v_lo, np.where(v_hi >= x_L.v2, v_hi, v_ramp))
+    else:
+        v = A * np.sqrt(np.maximum(rest - x_L, 0.0))
+    return np.maximum(np.broadcast_to(v, np.shape(S)), 0.0).astype(float)
 
 
 def vehicle_speed(
@@ -243,7 +243,12 @@ def vehicle_speed(
     if mask is not None:
         S = np.where(mask, _HARMLESS["x_L"], S)
 
-    s_min = np.broadcast_to(_flight_and_slide(np.zeros(_shape(0.0, q)), q)[0]["s_p"], shape)
+    scalar = all(isinstance(x, BilinearXL) or np.ndim(x) == 0 for x in q.values())
+    consts = _kernel.constants(q, _kernel.SCALAR if scalar else _kernel.NUMPY)
+    zero = 0.0 if scalar else np.zeros(_shape(0.0, q))
+    s_min = np.broadcast_to(
+        _kernel.evaluate(zero, consts, _kernel.SCALAR if scalar else _kernel.NUMPY), shape
+    )
     short = S < s_min
     if mask is not None:
         short &= ~mask
@@ -256,11 +261,11 @@ def vehicle_speed(
         )
         S = np.where(short, s_min, S)
 
-    v = _solve(S, q, s_min, shape)
+    v = _solve(S, consts, scalar, s_min, shape)
     return _scalarize(checks.finish(v, shape))
 
 
-def _solve(S, q, s_min, shape):
+def _solve(S, consts, scalar, s_min, shape):
     """Safeguarded Newton on s_p(v) = S, elementwise.
 
     Each element keeps a bracket [lo, hi] (hi = inf until an iterate overshoots); a Newton
@@ -273,21 +278,20 @@ def _solve(S, q, s_min, shape):
     """
     S = np.ascontiguousarray(np.broadcast_to(S, shape), dtype=float).ravel()
     s_min = np.broadcast_to(s_min, shape).ravel()
-    flat = {
-        name: value if isinstance(value, BilinearXL) or np.ndim(value) == 0
-        else np.broadcast_to(value, shape).ravel()
-        for name, value in q.items()
-    }
-    scalar = all(isinstance(x, BilinearXL) or np.ndim(x) == 0 for x in flat.values())
-    consts = _kernel.constants(flat, _kernel.SCALAR if scalar else _kernel.NUMPY)
-    x_L = flat["x_L"]
+    if not scalar:
+        consts = SimpleNamespace(**{
+            name: np.broadcast_to(value, shape).ravel()
+            if isinstance(value, np.ndarray) and value.ndim else value
+            for name, value in vars(consts).items()
+        })
+    x_L = consts.x_L
     corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
 
     v = None
     if scalar and S.size >= _TABLE_MIN_SIZE:
-        v = _table_guess(S, flat, consts, float(s_min[0]))
+        v = _table_guess(S, consts, float(s_min[0]))
     if v is None:
-        v = np.maximum(_grade_adjusted_guess(S, flat), 0.0)
+        v = _guess(S, consts)
     at_min = S <= s_min
     v[at_min] = 0.0
     active = np.flatnonzero(~at_min)
@@ -335,7 +339,7 @@ _TABLE_MIN_SIZE = 2048
 _TABLE_NODES = 256
 
 
-def _table_guess(S, p, consts, s_min):
+def _table_guess(S, consts, s_min):
     """Start values for many throws that share scalar parameters: the inverse v(w) of
     w = sqrt(s_p - s_min) solved at nodes equally spaced in w, then cubic Hermite
     interpolation (slopes dv/dw = 2 w / s_p'(v)). v(w) is close to linear, so the start is
@@ -346,7 +350,8 @@ def _table_guess(S, p, consts, s_min):
     if not w_top > 0:
         return None
     w_nodes = np.linspace(0.0, w_top, _TABLE_NODES + 1)
-    v_nodes = _solve(s_min + w_nodes**2, p, np.full(w_nodes.shape, s_min), w_nodes.shape)
+    v_nodes = _solve(s_min + w_nodes**2, consts, True, np.full(w_nodes.shape, s_min),
+                     w_nodes.shape)
     _, ds = _kernel.evaluate(v_nodes, consts, _kernel.NUMPY, derivative=True)
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.where(w_nodes > 0, 2.0 * w_nodes / ds, 0.0)
@@ -371,16 +376,6 @@ def _take_constants(consts, index):
             for name, value in vars(consts).items()
         }
     )
-
-
-def _grade_adjusted_guess(S, p):
-    """Eq 17's speed with the grade folded into the drag factor and gravity
-    (f_p -> f_p cos(phi) + sin(phi), g -> g cos(phi)): within a few per cent of the root."""
-    phi = np.radians(np.asarray(p["phi"], float))
-    adjusted = dict(p)
-    adjusted["f_p"] = np.asarray(p["f_p"], float) * np.cos(phi) + np.sin(phi)
-    adjusted["g"] = np.asarray(p["g"], float) * np.cos(phi)
-    return np.broadcast_to(_initial_guess(S, adjusted), S.shape).astype(float)
 
 
 def _solve_scalar(S: float, p: dict) -> float | None:
