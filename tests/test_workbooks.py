@@ -72,6 +72,10 @@ ABS_ZERO = 1e-14
 RECON_CASES = {
     # README worked example: adult wrap, 18.78 m, paper defaults, Fig 3 x_L, km/h.
     "wrap-kmh": ReconstructionCase(),
+    # Fig 3's flat parts: above v2 = 20 m/s and below v1 = 5 m/s (Eq 17 piecewise).
+    "wrap-fast": ReconstructionCase(units="m/s", throw=40.0),
+    "wrap-slow": ReconstructionCase(units="m/s", throw=round(float(pt.throw_distance(4.5)), 4),
+                                    trial_speed=4.5),
     # Child forward projection in mph/ft/lb with several parameters given.
     "forward-mph": ReconstructionCase(units="mph", collision="forward", throw=40.0, theta=3.0,
                                       h=1.5, alpha=1.2, m_p=70.0, trial_speed=25.0),
@@ -443,6 +447,50 @@ def test_reconstruction_names_inputs_validations_notes(generated):
     assert ws[_cells_of(wb, "coeff_A_native")[0][1]].number_format == "0.00"
 
 
+# The model's domain (README): value accepted, value refused; the f_p row with a 5 deg grade
+# (tan 5 deg = 0.0875).
+DOMAIN = {
+    "input_throw": ([0.0, 18.78], [-0.01]),
+    "input_theta": ([-89.9, 0.0, 89.9], [90.0, -90.0]),
+    "input_phi": ([-10.0, 10.0], [90.0, -95.0]),
+    "input_h": ([0.0, 1.0], [-0.1]),
+    "input_f_p": ([0.09, 0.74], [0.08, 0.0, -0.7]),
+    "input_mu": ([0.0, 0.5], [-0.1]),
+    "input_alpha": ([0.5, 1.3], [0.0, -1.0]),
+    "input_x_L": ([0.0, 1.0], [-0.5]),
+    "input_m_c": ([1.0, 1125.0], [0.0]),
+    "input_m_p": ([1.0, 65.0], [0.0, -65.0]),
+    "input_trial_speed": ([0.0, 50.0], [-1.0]),
+}
+
+
+def test_reconstruction_validations_enforce_the_domain(generated):
+    # Each custom validation formula, compiled by the formulas package and evaluated as Excel
+    # evaluates it when a value is typed: TRUE accepts, FALSE or an error refuses.
+    import formulas
+
+    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    ws = wb["Reconstruction"]
+    rules = {rng.coord: dv for dv in ws.data_validations.dataValidation
+             for rng in dv.sqref.ranges}
+    for name, (accepted, refused) in DOMAIN.items():
+        (_, coord), = _cells_of(wb, name)
+        dv = rules[coord]
+        assert dv.type == "custom", name
+        check = formulas.Parser().ast("=" + dv.formula1)[1].compile()
+        inputs = list(check.inputs)
+        assert coord in inputs, name
+
+        def verdict(value, inputs=inputs, check=check, coord=coord):
+            args = [value if i == coord else 5.0 for i in inputs]  # used_phi = 5 deg
+            result = np.asarray(check(*args)).ravel()[0]
+            return result is True or result is np.True_
+
+        assert all(verdict(v) for v in accepted), (name, accepted)
+        assert not any(verdict(v) for v in refused), (name, refused)
+        assert not verdict("n/a"), name
+
+
 def test_every_sheet_is_protected_and_printable(generated):
     for gen in generated.values():
         wb = openpyxl.load_workbook(gen.path)
@@ -748,6 +796,8 @@ def test_libreoffice_status_line_explains_the_missing_closed_form(generated,
         status[key] = _lo_values(libreoffice_values[f"reconstruction-{key}"])[cell]
     assert status["wrap-kmh"].startswith("Eq 17 is exact here")
     assert status["forward-mph"].startswith("Eq 17 is exact here")
+    assert status["wrap-fast"].startswith("Eq 17 is exact here")
+    assert status["wrap-slow"].startswith("Eq 17 is exact here")
     assert "road grade" in status["uphill"]
     assert "sticks" in status["sticking"]
     assert "μ differs from f_p" in status["mu-not-fp"]
