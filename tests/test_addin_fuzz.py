@@ -10,9 +10,11 @@ import datetime as dt
 import inspect
 import math
 
+import pedthrow as pt
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pedthrow.units import UNIT_SYSTEMS, from_si, to_si
 from pedthrow_xl.udfs import EXCEL_FUNCTIONS, PEDTHROW_REASON, ExcelError
 
 TEXTS = ["wrap", "forward", "WRAP", "m/s", "km/h", "mph", "happer", "evans-smith", "kmh",
@@ -91,3 +93,60 @@ def test_fuzz_never_raises_nor_returns_a_non_finite_number(name, data):
         assert all(isinstance(r, str) for row in reasons for r in row)
     else:
         assert isinstance(reasons, str)
+
+
+# -- within the model's domain: the core's numbers, to 1e-12, for any parameters ------------
+PARAMETER_RANGES = {  # Excel argument -> (low, high, unit kind), inside the model's domain
+    "theta": (-20.0, 45.0, None), "h": (0.0, 1.6, "length"), "f_p": (0.4, 1.0, None),
+    "alpha": (0.7, 1.4, None), "phi": (-8.0, 8.0, None), "x_L": (0.0, 2.0, "length"),
+    "m_c": (600.0, 3000.0, "mass"), "m_p": (15.0, 120.0, "mass"), "mu": (0.0, 1.0, None),
+}
+ORDER = ["theta", "h", "f_p", "alpha", "phi", "x_L", "m_c", "m_p", "mu"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    speeds=st.lists(st.floats(min_value=0.5, max_value=40.0), min_size=1, max_size=6),
+    collision=st.sampled_from(["wrap", "forward"]),
+    units=st.sampled_from(["m/s", "km/h", "mph"]),
+    given_values=st.fixed_dictionaries(
+        {}, optional={n: st.floats(min_value=lo, max_value=hi)
+                      for n, (lo, hi, _) in PARAMETER_RANGES.items()}),
+)
+def test_any_valid_parameters_give_the_core_numbers(speeds, collision, units, given_values):
+    """THROW_DISTANCE and VEHICLE_SPEED on a column with arbitrary valid parameters (SI
+    values, written in the chosen units) equal the core with those SI parameters (1e-12:
+    the unit conversions are the same ones; VEHICLE_SPEED adds the inverse's own rounding,
+    so it is compared with the core's vehicle_speed, not with the speeds)."""
+    system = UNIT_SYSTEMS[units]
+
+    def excel(name):
+        value = given_values.get(name)
+        kind = PARAMETER_RANGES[name][2]
+        return value if value is None or kind is None else from_si(value, system[kind])
+
+    excel_args = [excel(name) for name in ORDER]
+    core_args = {}
+    for name, value in zip(ORDER, excel_args, strict=True):
+        if value is not None:
+            kind = PARAMETER_RANGES[name][2]
+            core_args[name] = value if kind is None else to_si(value, system[kind])
+    column = [[from_si(v, system["speed"])] for v in speeds]
+    throws = EXCEL_FUNCTIONS["THROW_DISTANCE"](column, collision, *excel_args, units)
+    v_si = to_si([row[0] for row in column], system["speed"])
+    try:
+        want = pt.throw_distance(v_si, collision=collision, **core_args)
+    except ValueError:  # f_p <= tan|phi| and the like: every cell an error
+        assert all(isinstance(row[0], ExcelError) for row in throws)
+        return
+    for (got,), expected in zip(throws, want, strict=True):
+        assert math.isclose(got, from_si(expected, system["length"]), rel_tol=1e-12)
+    speeds_back = EXCEL_FUNCTIONS["VEHICLE_SPEED"](throws, collision, *excel_args, units)
+    s_si = to_si([row[0] for row in throws], system["length"])
+    want_v = pt.vehicle_speed(s_si, collision=collision, errors="nan", **core_args)
+    for (got,), expected in zip(speeds_back, want_v, strict=True):
+        if math.isnan(expected):  # one ulp below the minimum throw after ft -> m
+            assert isinstance(got, ExcelError)
+        else:
+            assert math.isclose(got, from_si(expected, system["speed"]), rel_tol=1e-12,
+                                abs_tol=1e-12)

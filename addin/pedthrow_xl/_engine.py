@@ -62,8 +62,9 @@ class Param:
 @dataclass
 class Result:
     """Evaluated cells: ``values[i][j]`` output j of cell i in the cell's units,
-    ``errors[i]`` None or the cell's :class:`ExcelError`; ``shape`` None for a single cell
-    (then plain lists, else numpy arrays)."""
+    ``errors[i]`` None or the cell's :class:`ExcelError`. ``shape`` is the output's shape,
+    None for a single value; a single cell (shape None or (1, 1)) holds plain lists, a range
+    numpy arrays."""
 
     shape: tuple[int, int] | None
     values: np.ndarray | list
@@ -83,7 +84,7 @@ class Udf:
     params: tuple[Param, ...]
     core: Callable
     outputs: tuple[str, ...]
-    pick: Callable = staticmethod(lambda value: (value,))
+    pick: Callable = field(default=lambda value: (value,))
     excel_name_of: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -161,7 +162,10 @@ class Udf:
             else:
                 continue
             width = int(component.max()) + 1
-            codes = component if codes is None else codes * width + component
+            if codes is None:
+                codes = component
+            else:  # renumbered so that many text ranges cannot overflow the codes
+                codes = np.unique(codes * width + component, return_inverse=True)[1]
         return codes
 
     def _core_arguments(self, cells: list[Cells], first: int, index):
