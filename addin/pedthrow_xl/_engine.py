@@ -28,7 +28,7 @@ from ._cells import (
     value_error,
 )
 
-__all__ = ["Param", "Udf", "Result", "UNIT_CHOICES"]
+__all__ = ["Param", "Udf", "Result", "UNIT_CHOICES", "single_output"]
 
 UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
 """Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
@@ -38,6 +38,11 @@ _SI = UNIT_SYSTEMS[_DEFAULT_UNITS]
 _TOO_LARGE = num_error(
     "the result is beyond the range of floating-point numbers (an input is too large)"
 )
+
+
+def single_output(value) -> tuple:
+    """``pick`` of a function with one output: the core's value itself."""
+    return (value,)
 
 
 @dataclass(frozen=True)
@@ -84,7 +89,7 @@ class Udf:
     params: tuple[Param, ...]
     core: Callable
     outputs: tuple[str, ...]
-    pick: Callable = field(default=lambda value: (value,))
+    pick: Callable = single_output
     excel_name_of: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):

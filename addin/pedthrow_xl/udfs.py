@@ -38,7 +38,7 @@ import xlwings as xw
 from pedthrow.units import UNIT_SYSTEMS
 
 from ._cells import ExcelError, read_argument, value_error
-from ._engine import UNIT_CHOICES, Param, Udf
+from ._engine import UNIT_CHOICES, Param, Udf, single_output
 
 __all__ = [
     "CATEGORY",
@@ -77,8 +77,9 @@ ALPHA = Param("alpha", "Speed ratio alpha, pedestrian launch speed / vehicle spe
               f"impact, - (blank: {_WRAP['alpha']:g}).", "alpha")
 PHI = Param("phi", f"Road grade, deg, + uphill in the direction of travel (blank: "
             f"{_WRAP['phi']:g}).", "phi")
-X_L = Param("x_L", f"Pedestrian travel between first and ground impact, {_LENGTH} (blank: "
-            f"Fig 3 bilinear model for wrap, {_FWD['x_L']:g} forward).", "x_L", "length")
+X_L = Param("x_L", f"Pedestrian travel between primary and secondary impact with the vehicle, "
+            f"{_LENGTH} (blank: Fig 3 bilinear model for wrap, {_FWD['x_L']:g} forward).",
+            "x_L", "length")
 M_C = Param("m_c", f"Vehicle mass, {_MASS} (blank: {_WRAP['m_c']:g} kg).", "m_c", "mass")
 M_P = Param("m_p", f"Pedestrian mass, {_MASS} (blank: {_by_collision('m_p', ' kg')}).",
             "m_p", "mass")
@@ -116,7 +117,7 @@ def excel_function(name: str, description: str, core, params: tuple[Param, ...],
     ``core`` is called with the arguments' core keywords in SI and ``errors="report"``;
     ``outputs`` and ``pick`` say what it returns (see :class:`pedthrow_xl._engine.Udf`).
     """
-    udf = Udf(name, params, core, tuple(outputs), pick or (lambda value: (value,)))
+    udf = Udf(name, params, core, tuple(outputs), pick or single_output)
     signature = inspect.Signature([
         inspect.Parameter(p.name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
                           default=inspect.Parameter.empty if p.required else None)
