@@ -316,6 +316,11 @@ def _solve(S, consts, scalar, s_min, shape):
         ha = np.where(F > 0, va, ha)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = F / ds
+            # s_p is close to B + c v^2: take the root of the local quadratic with that
+            # curvature (s_p'' ~ s_p'/v). Exact for Eq 17's form; Newton's order elsewhere.
+            disc = 1.0 - 2.0 * step / va
+            quadratic = (va > 0) & (disc > 0) & np.isfinite(disc)
+            step = np.where(quadratic, 2.0 * step / (1.0 + np.sqrt(disc)), step)
         newton = va - step
         bad = ~np.isfinite(newton) | (newton < la) | (newton > ha) | ~(ds > 0)
         if bad.any():
@@ -402,6 +407,9 @@ def _solve_scalar(S: float, p: dict) -> float | None:
         else:
             hi = v
         step = F / ds if ds > 0 else float("nan")
+        disc = 1.0 - 2.0 * step / v if v > 0 else 0.0
+        if disc > 0:  # the local-quadratic step of _solve
+            step = 2.0 * step / (1.0 + math.sqrt(disc))
         newton = v - step
         bad = not (lo <= newton <= hi)
         if bad:

@@ -354,7 +354,8 @@ def throw_distance(
     p, checks = _prepare(v_c0, collision, errors, given)
     v = np.asarray(v_c0, dtype=float)
     shape = _shape(v, p)
-    if checks.ok and v.ndim == 1 and v.size >= _CHUNK and shape == v.shape:
+    if (checks.ok and v.ndim == 1 and v.size >= _CHUNK and shape == v.shape
+            and all(isinstance(x, BilinearXL) or np.ndim(x) == 0 for x in p.values())):
         fast = _fast_scalar_throw(v, p)
         if fast is not None:
             return checks.finish(fast, shape)
