@@ -89,10 +89,8 @@ def test_fuzz_never_raises_nor_returns_a_non_finite_number(name, data):
         return
     check_result(function(*args))
     reasons = PEDTHROW_REASON(name, *args)
-    if isinstance(reasons, list):
-        assert all(isinstance(r, str) for row in reasons for r in row)
-    else:
-        assert isinstance(reasons, str)
+    texts = [r for row in reasons for r in row] if isinstance(reasons, list) else [reasons]
+    assert all(isinstance(r, str) and len(r) <= 255 for r in texts)  # xlwings issue #456
 
 
 # -- within the model's domain: the core's numbers, to 1e-12, for any parameters ------------

@@ -192,8 +192,10 @@ def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Ce
             pass
         else:  # a block of plain numbers: the common case, no per-cell work
             return Cells(shape, numbers, False, None)
-    verdict = _number_verdict if choices is None else _text_verdict
-    parts = [verdict(c, name) if choices is None else verdict(c, name, choices) for c in flat]
+    if choices is None:
+        parts = [_number_verdict(cell, name) for cell in flat]
+    else:
+        parts = [_text_verdict(cell, name, choices) for cell in flat]
     values = np.array([p[0] for p in parts], dtype=float if choices is None else object)
     empty = np.array([p[1] for p in parts], dtype=bool)
     errors = np.empty(len(parts), dtype=object)

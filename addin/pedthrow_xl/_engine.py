@@ -272,13 +272,19 @@ class Udf:
     def to_reasons(self, result: Result):
         """The reason of each error cell, ``""`` where a cell is computed: one per input
         cell, in the layout of a single-output call."""
-        reasons = np.array(["" if e is None else e.reason for e in result.errors],
+        reasons = np.array(["" if e is None else _fit(e.reason) for e in result.errors],
                            dtype=object)
         if isinstance(result.values, list):  # a single cell
             return reasons[0] if result.shape is None else [[reasons[0]]]
         if len(self.outputs) == 1:
             return reasons.reshape(result.shape).tolist()
         return reasons.reshape(-1, 1).tolist()
+
+
+def _fit(text: str, limit: int = 255) -> str:
+    """Classic xlwings UDFs cannot return text longer than 255 characters in an array
+    (xlwings issue #456): shorten, visibly, rather than lose the cell."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _flatten(c: Cells, n: int) -> Cells:
