@@ -99,3 +99,15 @@ def test_scalar_path_equals_array_path(v, p):
     assert pt.vehicle_speed(s_scalar, **p) == pytest.approx(
         pt.vehicle_speed(np.array([s_scalar]), **p)[0], rel=1e-12
     )
+
+
+def test_long_arrays_with_parameter_arrays():
+    # Long speed arrays with parameter arrays of the same shape take the general path
+    # (the chunked fast path is for scalar parameters only).
+    rng = np.random.default_rng(7)
+    n = 20_000
+    v = rng.uniform(0.5, 70, n)
+    theta = rng.uniform(-10, 45, n)
+    s = pt.throw_distance(v, theta=theta, phi=2.0)
+    assert np.allclose(s, pt.throw_components(v, theta=theta, phi=2.0).s_p, rtol=1e-14)
+    assert np.max(np.abs(pt.vehicle_speed(s, theta=theta, phi=2.0) / v - 1)) < 1e-9
