@@ -17,6 +17,8 @@ Modules, one per part of the paper:
 * :mod:`pedthrow.friction` -- Hill's drag and its impact correction, Eqs 19-21
 * :mod:`pedthrow.vehicle` -- vehicle motion and rest separation, Eq 11
 * :mod:`pedthrow.parameters` -- Table 1, the presets and Table 2
+* :mod:`pedthrow.fitting` -- least-squares fits to test data, Eqs 22-24, Figs 5-6
+* :mod:`pedthrow.uncertainty` -- Monte Carlo speed ranges (Fig 6) and sensitivity
 * :mod:`pedthrow.units` -- strict unit conversions for the layers above
 """
 
