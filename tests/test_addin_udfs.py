@@ -197,6 +197,18 @@ def test_reconstruction_coefficients(units):
     assert close(b, back(pt.reconstruction_coefficients(v_c0=12.5).B, units, "length"))
 
 
+@pytest.mark.parametrize("units", UNITS)
+def test_min_throw_is_the_limit_of_vehicle_speed(units):
+    """MIN_THROW = pt.minimum_throw (s_p at v_c0 = 0); VEHICLE_SPEED is 0 there and #NUM!
+    just below."""
+    for collision, phi in (("wrap", None), ("forward", None), ("wrap", 4.0)):
+        got = udfs.MIN_THROW(collision, None, None, None, None, phi, units=units)
+        want = pt.minimum_throw(collision=collision, **({} if phi is None else {"phi": phi}))
+        assert close(got, back(want, units, "length"))
+    assert udfs.VEHICLE_SPEED(udfs.MIN_THROW()) == 0.0
+    assert udfs.VEHICLE_SPEED(udfs.MIN_THROW() * (1 - 1e-9)) == "#NUM!"
+
+
 def test_rest_gap_is_eq_11():
     """REST_GAP = pt.rest_separation (Eq 11), with and without a measured throw."""
     assert close(udfs.REST_GAP(10.0, None, None, None, "forward"),

@@ -231,10 +231,16 @@ REST_GAP = excel_function(
     "the pedestrian), m or ft.",
     pt.rest_separation, (SPEED, S_1, A_2, OPTIONAL_THROW, *MODEL, UNITS))
 
+MIN_THROW = excel_function(
+    "MIN_THROW",
+    "Shortest throw the model gives for these parameters (the body dropped at speed 0): "
+    "VEHICLE_SPEED refuses shorter throws with #NUM! (m or ft).",
+    pt.minimum_throw, MODEL + (UNITS,))
+
 _UDFS = {
     f.__name__: f.udf
     for f in (THROW_DISTANCE, VEHICLE_SPEED, THROW_DETAILS, FEQ, HILL_FP, HILL_DRAG, RECON_A,
-              RECON_B, INDEX_SPEED, INDEX_THROW, SEARLE_MIN, SEARLE_MAX, REST_GAP)
+              RECON_B, INDEX_SPEED, INDEX_THROW, SEARLE_MIN, SEARLE_MAX, REST_GAP, MIN_THROW)
 }
 
 
