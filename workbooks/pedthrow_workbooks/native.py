@@ -103,14 +103,18 @@ def x_l_expr(v: str, p: Params) -> str:
     return f"IF({p.fig3},{ramp},{p.x_l})"
 
 
-def components_exprs(v: str, p: Params) -> dict[str, str]:
-    """Each intermediate of Eqs 2-10 as an expression of the speed reference ``v``."""
+def components_exprs(v: str, p: Params, *, w: str | None = None, t_r: str | None = None,
+                     v_rx: str | None = None) -> dict[str, str]:
+    """Each intermediate of Eqs 2-10 as an expression of the speed reference ``v``.
+
+    ``w`` (|v_pRy|), ``t_r`` and ``v_rx`` may name cells that already hold those
+    intermediates (SI), which keeps long tables short."""
     vp = launch_speed_expr(v, p)
     st, ct, sp, cp = p.trig()
-    w = f"SQRT(({vp}*{st})^2+2*{p.g}*{p.h}*{cp})"  # |v_pRy|, Eq 7
-    t_r = f"(({vp}*{st}+{w})/({p.g}*{cp}))"  # Eq 5
+    w = w or f"SQRT(({vp}*{st})^2+2*{p.g}*{p.h}*{cp})"  # |v_pRy|, Eq 7
+    t_r = t_r or f"(({vp}*{st}+{w})/({p.g}*{cp}))"  # Eq 5
     r = f"(({vp}*{ct}-0.5*{p.g}*{sp}*{t_r})*{t_r})"  # Eq 4
-    v_rx = f"({vp}*{ct}-{p.g}*{sp}*{t_r})"  # Eq 6
+    v_rx = v_rx or f"({vp}*{ct}-{p.g}*{sp}*{t_r})"  # Eq 6
     v_rx_after = f"MAX({v_rx}-{p.mu}*{w},0)"  # Eqs 8-9, Coulomb limit
     s = f"({v_rx_after}^2/(2*{p.g}*({p.f_p}*{cp}+{sp})))"  # Eq 10
     return {
@@ -125,9 +129,10 @@ def components_exprs(v: str, p: Params) -> dict[str, str]:
     }
 
 
-def throw_expr(v: str, p: Params) -> str:
-    """s_p = x_L + R + s, Eqs 1-10 (SI); #N/A where the body lands moving backwards."""
-    c = components_exprs(v, p)
+def throw_expr(v: str, p: Params, **parts: str) -> str:
+    """s_p = x_L + R + s, Eqs 1-10 (SI); #N/A where the body lands moving backwards.
+    ``parts``: see :func:`components_exprs`."""
+    c = components_exprs(v, p, **parts)
     return f"IF({c['v_pRx']}<0,NA(),{c['x_L']}+{c['R']}+{c['s']})"
 
 

@@ -497,18 +497,23 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
 
     # ---- curve ---------------------------------------------------------------------------
     section(ws, r, "Throw-speed curve (chart data, built-in formulas)")
-    header_row(ws, r + 1, ["Speed", "Throw"])
+    header_row(ws, r + 1, ["Speed", "Throw", "|v_pRy| [m/s]", "t_R [s]", "v_pRx [m/s]"])
     formula_cell(ws, f"A{r + 1}", '="Speed ["&speed_unit&"]"')
     formula_cell(ws, f"B{r + 1}", '="Throw ["&length_unit&"]"')
+    ws[f"F{r + 1}"] = "Eqs 7, 5, 6 at each speed (SI), for column B"
+    ws[f"F{r + 1}"].font = NOTE
     r += 2
     first = r
     for i in range(CURVE_POINTS):
+        v_si = f"(A{r}*speed_factor)"
         formula_cell(ws, f"A{r}", f"{i}*curve_step", fmt=FMT_SPEED)
-        formula_cell(
-            ws, f"B{r}",
-            f"IF({ok},{native.throw_expr(f'(A{r}*speed_factor)', P)},NA())/length_factor",
-            fmt=FMT_LENGTH,
-        )
+        w = native.components_exprs(v_si, P)["v_pRy_abs"]
+        t_r = native.components_exprs(v_si, P, w=f"C{r}")["t_R"]
+        v_rx = native.components_exprs(v_si, P, w=f"C{r}", t_r=f"D{r}")["v_pRx"]
+        for col, expr in (("C", w), ("D", t_r), ("E", v_rx)):
+            formula_cell(ws, f"{col}{r}", expr, fmt=FMT_SI)
+        throw = native.throw_expr(v_si, P, w=f"C{r}", t_r=f"D{r}", v_rx=f"E{r}")
+        formula_cell(ws, f"B{r}", f"IF({ok},{throw},NA())/length_factor", fmt=FMT_LENGTH)
         r += 1
     last = r - 1
     book.name("curve_speed_native", ws, f"A{first}:A{last}")
