@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pedthrow as pt
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from pedthrow.units import from_si, to_si
 from pedthrow_calc import cli
 from pedthrow_calc.example import worked_example
@@ -411,3 +413,56 @@ def test_workbooks_real_generator(capsys, tmp_path):
     assert data["files"]
     for name in data["files"]:
         assert Path(name).read_bytes()[:2] == b"PK"  # an .xlsx is a zip
+
+
+_NUMBERISH = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(-10**6, 10**6).map(str),
+    st.text(max_size=8),
+    st.sampled_from(["", " ", "1e999", "-0", "nan", "1,5", "0x10", "--", "-h5"]),
+)
+
+
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    command=st.sampled_from(["speed", "throw", "rest-gap"]),
+    value=_NUMBERISH,
+    options=st.lists(
+        st.tuples(st.sampled_from(["--theta", "--phi", "--h", "--f-p", "--mu", "--alpha",
+                                   "--m-c", "--m-p", "--x-L", "--g"]), _NUMBERISH),
+        max_size=3,
+    ),
+    units=st.sampled_from(["m/s", "km/h", "mph"]),
+)
+def test_any_input_answers_or_exits_2_with_one_line(capsys, command, value, options, units):
+    # Whatever is typed: a finite answer that is the core's, or exit 2 and one line.
+    args = [command, value, "--units", units, "--json"]
+    for option, text in options:
+        args += [option, text]
+    try:
+        status = cli.main(args)
+    except SystemExit as exit_:
+        status = exit_.code
+    out, err = capsys.readouterr()
+    if status == 0:
+        data = json.loads(out)
+        key = "vehicle_speed" if command == "speed" else (
+            "throw_distance" if command == "throw" else "d")
+        assert math.isfinite(data[key]) and err == ""
+    else:
+        assert status == 2 and out == ""
+        assert err.count("\n") == 1 and err.startswith("pedthrow"), err
+        assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("args", [["throw", "1e200"], ["rest-gap", "1e200"],
+                                  ["feq", "1e200", "1"], ["hill-fp", "1e200", "1"],
+                                  ["table", "--to", "1e200", "--step", "1e199"]])
+def test_overflow_is_an_error_not_a_null_answer(capsys, args):
+    # throw_distance(1e200) is NaN in the core (no ValueError): the CLI must not print
+    # "n/a" / null as the answer with exit 0, nor numpy's warnings on stderr.
+    status = cli.main([*args, "--json"])
+    out, err = capsys.readouterr()
+    assert status == 2 and out == ""
+    assert err.count("\n") == 1 and "no finite" in err

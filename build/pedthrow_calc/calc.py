@@ -13,8 +13,10 @@ unit always follows the system. Angles are in degrees, ``g`` is always in m/s^2,
 
 from __future__ import annotations
 
+import contextlib
 import inspect
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import pedthrow as pt
@@ -58,7 +60,10 @@ def format_value(value, unit: str = "") -> str:
     """
     if value is None or not math.isfinite(value):
         return "n/a"
-    text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
+    if abs(value) >= 1e7:
+        text = f"{value:.4g}"
+    else:
+        text = f"{value:.{_DECIMALS.get(unit, 3)}f}"
     return f"{text} {unit}" if unit else text
 
 
@@ -260,6 +265,31 @@ def core_error(exc: ValueError, units: Units, positional: dict[str, str]) -> Inp
     return InputError(parameter, message)
 
 
+def require_finite(value, parameter: str, raw, what: str) -> None:
+    """Refuse a non-finite answer of the core for input it accepted (numbers overflow far
+    outside the model's range): an error, never a ``null`` or ``n/a`` in place of the answer.
+    """
+    import numpy as np
+
+    if not np.all(np.isfinite(np.asarray(value, dtype=float))):
+        raise InputError(
+            parameter,
+            f"gives no finite {what} (the arithmetic overflows; the model is meant for speeds "
+            f"up to about {VALIDATED_SPEED:g} m/s) (got {raw!r})",
+        )
+
+
+@contextlib.contextmanager
+def quiet_numerics():
+    """No numpy overflow warnings on stderr: a non-finite answer is refused explicitly by
+    :func:`require_finite`, and stderr carries one line per error."""
+    import numpy as np
+
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        yield
+
+
 def _comparison(key, label, equation, value_si, reason, kind, units, note=""):
     value = None if value_si is None or not math.isfinite(value_si) else value_si
     return {
@@ -383,6 +413,7 @@ def compute_speed(throw, *, units: Units, collision: str = "wrap", given=None,
         comps = pt.throw_components(v, collision=collision, **given_si)
     except ValueError as exc:
         raise core_error(exc, units, names) from None
+    require_finite(v, "THROW", throw, "impact speed")
 
     comparisons = []
     for key, label in (("evans-smith", "Evans & Smith"), ("happer", "Happer et al.")):
@@ -458,6 +489,7 @@ def compute_throw(speed, *, units: Units, collision: str = "wrap", given=None,
         comps = pt.throw_components(v, collision=collision, **given_si)
     except ValueError as exc:
         raise core_error(exc, units, {"v_c0": "SPEED"}) from None
+    require_finite(s_p, "SPEED", speed, "throw distance")
     comparisons = []
     for key, label in (("evans-smith", "Evans & Smith"), ("happer", "Happer et al.")):
         value, reason = _report(pt.index_throw_distance, v, coefficients=key)
@@ -500,6 +532,7 @@ def compute_rest_gap(speed, *, units: Units, s_1=0.0, a_2=0.5, throw=None,
         raise core_error(
             exc, units, {"v_c0": "SPEED", "s_1": "--s-1", "a_2": "--a-2", "s_p": "--throw"}
         ) from None
+    require_finite(m, "SPEED", speed, "rest separation")
     lengths = {k: units.from_si(getattr(m, k), "length") for k in
                ("s_0", "s_1", "s_2", "s_p", "d")}
     return {
@@ -527,6 +560,7 @@ def compute_feq(speed, throw, *, units: Units) -> dict:
         value = pt.feq(units.to_si(speed_user, "speed"), units.to_si(throw_user, "length"))
     except ValueError as exc:
         raise core_error(exc, units, {"v_c0": "SPEED", "s_p": "THROW"}) from None
+    require_finite(value, "SPEED", speed, "f_eq")
     return {
         "command": "feq",
         "pedthrow_version": pt.__version__,
@@ -554,6 +588,7 @@ def compute_hill_fp(release_speed, slide, *, units: Units, height=None) -> dict:
         uncorrected = pt.hill_drag(v, s)
     except ValueError as exc:
         raise core_error(exc, units, names) from None
+    require_finite([corrected, uncorrected], "RELEASE_SPEED", release_speed, "drag factor")
     h_used = kwargs.get("h", inspect.signature(pt.hill_fp).parameters["h"].default)
     return {
         "command": "hill-fp",
@@ -608,6 +643,7 @@ def speed_throw_table(*, units: Units, start, stop, step, by="speed", collision=
         raise
     except ValueError as exc:
         raise core_error(exc, units, positional) from None
+    require_finite([v, s_p], "--to", stop, "table row")
     header = [
         f"speed [{units.speed}]",
         f"throw [{units.length}]",

@@ -27,6 +27,7 @@ from .calc import (
     compute_speed,
     compute_throw,
     format_value,
+    quiet_numerics,
     speed_throw_table,
 )
 
@@ -642,7 +643,8 @@ def main(argv: list[str] | None = None) -> int:
                      "workbooks or window")
     prog = f"{PROG} {args.command}"
     try:
-        return args.handler(args)
+        with quiet_numerics():
+            return args.handler(args)
     except InputError as exc:
         _fail(prog, f"{exc.parameter}: {exc.message}")
     except ValueError as exc:  # the core's domain checks, not translated above

@@ -22,6 +22,7 @@ from .calc import (
     format_value,
     parameters_for_display,
     parse_number,
+    quiet_numerics,
 )
 
 __all__ = ["CalculatorForm", "FormResult", "FIELDS", "format_value"]
@@ -145,8 +146,9 @@ class CalculatorForm:
             return result
         given = {spec.name: self.texts[spec.name] for spec in WINDOW_PARAMETERS}
         try:
-            case = compute_speed(throw, units=self.units, collision=self.collision,
-                                 given=given)
+            with quiet_numerics():
+                case = compute_speed(throw, units=self.units, collision=self.collision,
+                                     given=given)
         except InputError as exc:
             for name in _fields_of(exc.parameter) or ("throw",):
                 result.errors[name] = exc.message
