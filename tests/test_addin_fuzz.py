@@ -69,8 +69,7 @@ def check_result(result):
         check_cell(result)
 
 
-FUZZED = {name: f for name, f in EXCEL_FUNCTIONS.items()
-          if name not in ("PEDTHROW_VERSION", "PEDTHROW_REASON")}
+FUZZED = {name: f for name, f in EXCEL_FUNCTIONS.items() if name != "PEDTHROW_REASON"}
 
 
 @pytest.mark.parametrize("name", FUZZED)
@@ -83,6 +82,9 @@ def test_fuzz_never_raises_nor_returns_a_non_finite_number(name, data):
     required = sum(p.default is inspect.Parameter.empty for p in parameters)  # as Excel
     given_count = data.draw(st.integers(min_value=max(required, min(1, count)), max_value=count))
     args = [data.draw(arguments) for _ in range(given_count)]
+    if name == "PEDTHROW_VERSION":
+        assert function() == pt.__version__
+        return
     if name == "THROW_DETAILS_HEADER":
         result = function(*args)
         assert isinstance(result, ExcelError) or len(result[0]) == 6
@@ -91,6 +93,19 @@ def test_fuzz_never_raises_nor_returns_a_non_finite_number(name, data):
     reasons = PEDTHROW_REASON(name, *args)
     texts = [r for row in reasons for r in row] if isinstance(reasons, list) else [reasons]
     assert all(isinstance(r, str) and len(r) <= 255 for r in texts)  # xlwings issue #456
+
+
+@settings(max_examples=200, deadline=None)
+@given(function_name=st.one_of(cells, st.sampled_from(sorted(EXCEL_FUNCTIONS)), ranges()),
+       args=st.lists(arguments, max_size=16))
+def test_fuzz_pedthrow_reason_never_raises(function_name, args):
+    """PEDTHROW_REASON with any name and any number of arguments: text, or #VALUE!."""
+    reasons = PEDTHROW_REASON(function_name, *args)
+    if isinstance(reasons, ExcelError):
+        assert reasons == "#VALUE!" and reasons.reason
+        return
+    texts = [r for row in reasons for r in row] if isinstance(reasons, list) else [reasons]
+    assert all(isinstance(r, str) and len(r) <= 255 for r in texts)
 
 
 # -- within the model's domain: the core's numbers, to 1e-12, for any parameters ------------
