@@ -72,9 +72,9 @@ THETA = Param("theta", f"Launch angle above the road, deg (blank: {_by_collision
               "theta")
 H = Param("h", f"Centre-of-gravity height at launch, {_LENGTH} (blank: "
           f"{_by_collision('h', ' m')}).", "h", "length")
-F_P = Param("f_p", f"Pedestrian-road drag factor, - (blank: {_WRAP['f_p']:g}).", "f_p")
+F_P = Param("f_p", f"Pedestrian-road drag factor, dimensionless (blank: {_WRAP['f_p']:g}).", "f_p")
 ALPHA = Param("alpha", "Speed ratio alpha, pedestrian launch speed / vehicle speed after "
-              f"impact, - (blank: {_WRAP['alpha']:g}).", "alpha")
+              f"impact, dimensionless (blank: {_WRAP['alpha']:g}).", "alpha")
 PHI = Param("phi", f"Road grade, deg, + uphill in the direction of travel (blank: "
             f"{_WRAP['phi']:g}).", "phi")
 X_L = Param("x_L", f"Pedestrian travel between primary and secondary impact with the vehicle, "
@@ -83,7 +83,7 @@ X_L = Param("x_L", f"Pedestrian travel between primary and secondary impact with
 M_C = Param("m_c", f"Vehicle mass, {_MASS} (blank: {_WRAP['m_c']:g} kg).", "m_c", "mass")
 M_P = Param("m_p", f"Pedestrian mass, {_MASS} (blank: {_by_collision('m_p', ' kg')}).",
             "m_p", "mass")
-MU = Param("mu", "Ground-impact impulse ratio mu, - (blank: equal to f_p).", "mu")
+MU = Param("mu", "Ground-impact impulse ratio mu, dimensionless (blank: equal to f_p).", "mu")
 UNITS = Param("units", '"m/s" (default: m/s, m, kg), "km/h" (km/h, m, kg) or "mph" '
               "(mph, ft, lb), for every input and result.", None, choices=UNIT_CHOICES)
 MODEL = (COLLISION, THETA, H, F_P, ALPHA, PHI, X_L, M_C, M_P, MU)
@@ -101,8 +101,8 @@ COEFFICIENTS = Param("coefficients", 'Coefficients of Eq 12: "evans-smith" (defa
                      "coefficients", choices={c: c for c in pt.INDEX_COEFFICIENTS})
 SEARLE_H = Param("h", f"Launch height H of the centre of gravity, {_LENGTH} (blank: "
                  f"{_WRAP['h']:g} m).", "h", "length", default=_WRAP["h"])
-SEARLE_MU = Param("mu", "Searle's friction coefficient mu over flight and slide, - (blank: "
-                  f"{_WRAP['f_p']:g}).", "mu", default=_WRAP["f_p"])
+SEARLE_MU = Param("mu", "Searle's friction coefficient mu over flight and slide, "
+                  f"dimensionless (blank: {_WRAP['f_p']:g}).", "mu", default=_WRAP["f_p"])
 S_1 = Param("s_1", f"Vehicle travel at constant speed before braking, {_LENGTH} (blank: 0).",
             "s_1", "length")
 A_2 = Param("a_2", "Vehicle braking deceleration, in g (blank: 0.5, Table 1).", "a_2")
