@@ -3,8 +3,12 @@ edit, every invalid field is marked at the field, and nothing raises."""
 
 from __future__ import annotations
 
+import math
+
 import pedthrow as pt
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pedthrow.units import from_si, to_si
 from pedthrow_calc.form import FIELDS, CalculatorForm
 
@@ -134,3 +138,28 @@ def test_collision_preset_and_hints():
 
 def test_fields_are_the_model_parameters_but_g():
     assert FIELDS == ("throw", "theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "m_p", "x_L")
+
+
+_TEXT = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(-10**4, 10**4).map(str),
+    st.text(max_size=6),
+    st.just(""),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(texts=st.fixed_dictionaries({name: _TEXT for name in FIELDS}),
+       units=st.sampled_from(["m/s", "km/h", "mph"]),
+       collision=st.sampled_from(["wrap", "forward"]))
+def test_any_typing_never_raises(texts, units, collision):
+    # Whatever is in the fields: an answer (finite, the core's) or marked fields / a status.
+    form = CalculatorForm(units=units, collision=collision)
+    for name, text in texts.items():
+        form.set(name, text)
+    result = form.evaluate()
+    if result.ok:
+        assert math.isfinite(result.case.speed) and not result.errors
+    else:
+        assert result.status
+        assert set(result.errors) <= set(FIELDS)
