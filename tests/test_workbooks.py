@@ -380,6 +380,16 @@ def test_generated_formulas_have_no_cached_values(generated):
         assert all(wb[s][c].value is None for s, c in formulas)
 
 
+def test_formulas_within_excel_limits(generated):
+    # Excel refuses a formula over 8192 characters or with a text literal over 255, and reads
+    # -x^2 as (-x)^2: the generator writes no unary minus at all.
+    for gen in generated.values():
+        for cell, text in _formula_cells(openpyxl.load_workbook(gen.path)).items():
+            assert len(text) <= 8192, cell
+            assert all(len(literal) <= 255 for literal in re.findall(r'"([^"]*)"', text)), cell
+            assert not re.search(r'(^=|[(,=<>*/^+&-])-', text), (cell, text)
+
+
 @pytest.mark.parametrize("key", ["reconstruction-wrap-kmh", "throw-table-kmh", "paper-tables",
                                  "friction-ms"])
 def test_every_udf_cell_has_a_named_native_twin(generated, key):
