@@ -111,3 +111,22 @@ def test_long_arrays_with_parameter_arrays():
     s = pt.throw_distance(v, theta=theta, phi=2.0)
     assert np.allclose(s, pt.throw_components(v, theta=theta, phi=2.0).s_p, rtol=1e-14)
     assert np.max(np.abs(pt.vehicle_speed(s, theta=theta, phi=2.0) / v - 1)) < 1e-9
+
+
+def test_minimum_throw_within_rounding_is_zero_speed():
+    # The wrap minimum (0.5 m) written in feet and converted back lands one rounding step
+    # below 0.5 m: that is the minimum, not a throw outside the domain.
+    s = pt.to_si(pt.from_si(pt.minimum_throw(), "ft"), "ft")
+    assert pt.vehicle_speed(s) == 0.0
+    assert pt.vehicle_speed(np.array([s, 10.0]))[0] == 0.0
+    with pytest.raises(ValueError, match="minimum throw"):
+        pt.vehicle_speed(0.5 - 1e-9)
+
+
+def test_zero_height_array_solve_is_warning_free():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v = pt.vehicle_speed(np.array([5.0, 10.0]), h=0.0, theta=0.0)
+    assert np.allclose(pt.throw_distance(v, h=0.0, theta=0.0), [5.0, 10.0], rtol=1e-12)

@@ -203,7 +203,8 @@ def evaluate_newton(v, c: SimpleNamespace):
     s_p += R
     s_p += s
     # derivative (see evaluate): dt = sn t/W, dW = sn a/W; stuck elements have v' = 0
-    inv_W = 1.0 / W
+    with np.errstate(divide="ignore", invalid="ignore"):  # W = 0 only where redo is set
+        inv_W = 1.0 / W
     dt = c.sn * t_R * inv_W
     dR = c.cs * t_R + v_pRx * dt
     dvxp = c.cs - c.g_sp * dt - c.mu * c.sn * a * inv_W

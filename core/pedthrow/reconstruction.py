@@ -52,6 +52,7 @@ __all__ = [
 ]
 
 _MAX_ITER = 100
+_ROUNDING = 8 * np.finfo(float).eps
 
 
 class ReconstructionCoefficients(NamedTuple):
@@ -249,6 +250,10 @@ def vehicle_speed(
     s_min = np.broadcast_to(
         _kernel.evaluate(zero, consts, _kernel.SCALAR if scalar else _kernel.NUMPY), shape
     )
+    # A throw within rounding of the minimum (e.g. the minimum converted to feet and back)
+    # is the minimum: v_c0 = 0.
+    at_floor = np.abs(S - s_min) <= _ROUNDING * np.maximum(np.abs(s_min), 1.0)
+    S = np.where(at_floor, s_min, S)
     short = S < s_min
     if mask is not None:
         short &= ~mask
@@ -389,10 +394,10 @@ def _solve_scalar(S: float, p: dict) -> float | None:
     xp = _kernel.SCALAR
     c = _kernel.constants(p, xp)
     s_min = _kernel.evaluate(0.0, c, xp)
+    if abs(S - s_min) <= _ROUNDING * max(abs(s_min), 1.0):
+        return 0.0
     if S < s_min:
         return None
-    if S == s_min:
-        return 0.0
     v = _scalar_guess(S, p)
     x_L = p["x_L"]
     corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
