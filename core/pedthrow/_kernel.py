@@ -205,11 +205,11 @@ def evaluate_newton(v, c: SimpleNamespace):
     # derivative (see evaluate): dt = sn t/W, dW = sn a/W; stuck elements have v' = 0
     with np.errstate(divide="ignore", invalid="ignore"):  # W = 0 only where redo is set
         inv_W = 1.0 / W
-    dt = c.sn * t_R * inv_W
-    dR = c.cs * t_R + v_pRx * dt
-    dvxp = c.cs - c.g_sp * dt - c.mu * c.sn * a * inv_W
-    dR += 2.0 * v_pRx_prime * dvxp / c.two_g_forward
-    dR *= c.k
+        dt = c.sn * t_R * inv_W
+        dR = c.cs * t_R + v_pRx * dt
+        dvxp = c.cs - c.g_sp * dt - c.mu * c.sn * a * inv_W
+        dR += 2.0 * v_pRx_prime * dvxp / c.two_g_forward
+        dR *= c.k
     if bilinear:
         dR += c.x_L.derivative(v)
     return s_p, dR, redo
