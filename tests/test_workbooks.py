@@ -625,11 +625,15 @@ def formulas_values(generated):
             out[key] = {(titles[s], c): v for (s, c), v in values.items() if s in titles}
         return out
     finally:
-        for name, function in saved.items():
-            if function is None:
-                registry.pop(name, None)
-            else:
-                registry[name] = function
+        _restore(registry, saved)
+
+
+def _restore(registry, saved):
+    for name, function in saved.items():
+        if function is None:
+            registry.pop(name, None)
+        else:
+            registry[name] = function
 
 
 def _plain(v):
@@ -693,6 +697,33 @@ def _expected_blank_cells(wb, gen: Generated):
                     cells |= {c for c, w in zip(_cells_of(wb, name), want, strict=True)
                               if w is None}
     return cells
+
+
+def test_formulas_text_inputs_read_like_the_addin(generated, tmp_path):
+    # The add-in ignores case and surrounding blanks in text arguments; the built-in twin
+    # must read " KM/H " and "Wrap " the same way, or the two columns would part.
+    if EXCEL_FUNCTIONS is None:
+        pytest.skip("pedthrow_xl.udfs (the add-in, issue 3) is not installed")
+    import formulas
+
+    gen = generated["reconstruction-wrap-kmh"]
+    wb = openpyxl.load_workbook(gen.path)
+    for name, text in (("input_units", " KM/H "), ("input_collision", "Wrap ")):
+        (sheet, coord), = _cells_of(wb, name)
+        wb[sheet][coord] = text
+    path = tmp_path / "mixed-case.xlsx"
+    wb.save(path)
+    registry, saved = _bind_addin()
+    try:
+        solution = formulas.ExcelModel().loads(str(path)).finish().calculate()
+    finally:
+        _restore(registry, saved)
+    for name in ("impact_speed", "impact_speed_native", "coeff_A_native", "searle_max_speed"):
+        (sheet, coord), = _cells_of(wb, name)
+        value = _plain(np.asarray(solution[f"'[{path.name}]{sheet.upper()}'!{coord}"].value)
+                       .ravel()[0])
+        base = name.removesuffix("_native")
+        assert _close(value, gen.expected.values[base], REL_FORMULAS), (name, value)
 
 
 def _allowed_errors(wb, gen: Generated):

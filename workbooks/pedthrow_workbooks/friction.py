@@ -148,9 +148,9 @@ def build(book: Book, *, units: str = "m/s", rows: list[tuple[float, float]] | N
          "=" + native.unit_factor_expr("input_units", native.SPEED_FACTORS)),
         ("length_factor", "Length unit [m]",
          "=" + native.unit_factor_expr("input_units", native.LENGTH_FACTORS)),
-        ("speed_unit", "Speed unit", "=IF(ISNUMBER(speed_factor),input_units,NA())"),
+        ("speed_unit", "Speed unit", "=IF(ISNUMBER(speed_factor),LOWER(TRIM(input_units)),NA())"),
         ("length_unit", "Length unit",
-         '=IF(ISNUMBER(length_factor),IF(EXACT(input_units,"mph"),"ft","m"),NA())'),
+         '=IF(ISNUMBER(length_factor),IF(TRIM(input_units)="mph","ft","m"),NA())'),
         ("height_si", "Release height [m]", "=input_height*length_factor"),
     ]
     for key, label, value in constants:

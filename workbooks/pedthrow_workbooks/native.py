@@ -199,9 +199,10 @@ MASS_FACTORS = {"m/s": "1", "km/h": "1", "mph": "0.45359237"}
 
 
 def unit_factor_expr(units: str, factors: dict[str, str]) -> str:
-    """SI factor of the unit system named in ``units`` (case-sensitive, like the core);
-    #N/A for any other name."""
+    """SI factor of the unit system named in ``units``: case and surrounding blanks ignored,
+    as the add-in reads text arguments (Excel's ``=`` on text ignores case); #N/A for any
+    other name."""
     expr = "NA()"
     for name, factor in reversed(factors.items()):
-        expr = f'IF(EXACT({units},"{name}"),{factor},{expr})'
+        expr = f'IF(TRIM({units})="{name}",{factor},{expr})'
     return expr

@@ -428,14 +428,14 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
         ("mass_factor", "Mass unit in kg",
          "=" + native.unit_factor_expr(units_ref, native.MASS_FACTORS), "kg",
          "exact: 0.45359237 kg per lb"),
-        ("speed_unit", "Speed unit", '=IF(ISNUMBER(speed_factor),input_units,NA())', "",
-         ""),
-        ("length_unit", "Length unit", '=IF(ISNUMBER(length_factor),IF(EXACT(input_units,'
-         '"mph"),"ft","m"),NA())', "", ""),
-        ("mass_unit", "Mass unit", '=IF(ISNUMBER(mass_factor),IF(EXACT(input_units,"mph"),'
+        ("speed_unit", "Speed unit",
+         "=IF(ISNUMBER(speed_factor),LOWER(TRIM(input_units)),NA())", "", ""),
+        ("length_unit", "Length unit", '=IF(ISNUMBER(length_factor),IF(TRIM(input_units)='
+         '"mph","ft","m"),NA())', "", ""),
+        ("mass_unit", "Mass unit", '=IF(ISNUMBER(mass_factor),IF(TRIM(input_units)="mph",'
          '"lb","kg"),NA())', "", ""),
-        ("is_wrap", "Wrap collision?", '=IF(EXACT(input_collision,"wrap"),TRUE,'
-         'IF(EXACT(input_collision,"forward"),FALSE,NA()))', "", ""),
+        ("is_wrap", "Wrap collision?", '=IF(TRIM(input_collision)="wrap",TRUE,'
+         'IF(TRIM(input_collision)="forward",FALSE,NA()))', "", ""),
         ("xl_fig3", "x_L from Fig 3?", "=AND(ISBLANK(input_x_L),is_wrap)", "", ""),
         ("xl_const", "Constant x_L", "=IF(xl_fig3,0,used_x_L)", "m", "input or preset"),
         ("launch_ratio", "Launch ratio α m_c/(m_c+m_p)", "=" + native.launch_ratio_expr(P),

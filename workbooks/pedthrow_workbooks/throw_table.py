@@ -213,11 +213,11 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
          "=" + native.unit_factor_expr("input_units", native.LENGTH_FACTORS)),
         ("mass_factor", "Mass unit [kg]",
          "=" + native.unit_factor_expr("input_units", native.MASS_FACTORS)),
-        ("speed_unit", "Speed unit", "=IF(ISNUMBER(speed_factor),input_units,NA())"),
+        ("speed_unit", "Speed unit", "=IF(ISNUMBER(speed_factor),LOWER(TRIM(input_units)),NA())"),
         ("length_unit", "Length unit",
-         '=IF(ISNUMBER(length_factor),IF(EXACT(input_units,"mph"),"ft","m"),NA())'),
+         '=IF(ISNUMBER(length_factor),IF(TRIM(input_units)="mph","ft","m"),NA())'),
         ("mass_unit", "Mass unit",
-         '=IF(ISNUMBER(mass_factor),IF(EXACT(input_units,"mph"),"lb","kg"),NA())'),
+         '=IF(ISNUMBER(mass_factor),IF(TRIM(input_units)="mph","lb","kg"),NA())'),
     ]
     for collision in COLLISIONS:
         c = collision
