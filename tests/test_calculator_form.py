@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from pedthrow.units import from_si, to_si
+from pedthrow_calc.calc import InputError
 from pedthrow_calc.form import FIELDS, CalculatorForm
 
 
@@ -163,3 +164,15 @@ def test_any_typing_never_raises(texts, units, collision):
     else:
         assert result.status
         assert set(result.errors) <= set(FIELDS)
+
+
+def test_save_figure(tmp_path):
+    pytest.importorskip("matplotlib")
+    form = CalculatorForm(units="km/h")
+    with pytest.raises(InputError, match="throw distance"):
+        form.save_figure(tmp_path / "none.png")  # nothing to draw yet
+    form.set("throw", "18.78")
+    form.set("theta", "7")
+    message = form.save_figure(tmp_path / "case.png")
+    assert message.startswith("saved")
+    assert (tmp_path / "case.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -8,6 +8,7 @@ environment variable CI is not set (in CI a missing Xvfb is a failure).
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -130,7 +131,7 @@ def test_window_under_xvfb_types_and_closes(xvfb_display):
     assert "Traceback" not in seen["stderr"]
 
 
-def test_window_widgets_in_process(xvfb_display):
+def test_window_widgets_in_process(xvfb_display, tmp_path):
     """The real widgets: an edit in the entry reaches the result labels and marks errors."""
     tk = pytest.importorskip("tkinter")
     import pedthrow as pt
@@ -153,10 +154,18 @@ def test_window_widgets_in_process(xvfb_display):
         assert window.entries["theta"].cget("background") == gui._BAD
         assert "-90 < value < 90" in window.hint_labels["theta"].cget("text")
         assert window.speed_var.get() == ""  # no answer while a field is invalid
+        assert window.figure_button.instate(["disabled"])  # nothing to draw
         window.entries["theta"].delete(0, "end")
         root.update()
         assert window.entries["theta"].cget("background") == normal
         assert root.title() == EXPECTED_TITLE
+        assert not window.figure_button.instate(["disabled"])
+        if importlib.util.find_spec("matplotlib") is not None:
+            assert window.save_figure(tmp_path / "case.png")
+            assert window.saved_var.get() == f"saved {tmp_path / 'case.png'}"
+            assert (tmp_path / "case.png").read_bytes()[:4] == b"\x89PNG"
+        assert not window.save_figure(tmp_path / "no-such-dir" / "case.png")
+        assert window.saved_var.get().startswith("not saved")
         window.units_var.set("mph")
         window._units_changed()
         root.update()

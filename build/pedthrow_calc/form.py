@@ -181,6 +181,22 @@ class CalculatorForm:
         result.status = "; ".join(case.notes)
         return result
 
+    def save_figure(self, path) -> str:
+        """Write the throw-speed figure of the current case to ``path`` (PNG); returns a
+        one-line confirmation. InputError when there is no valid case or no matplotlib."""
+        result = self.evaluate()
+        if not result.ok:
+            raise InputError("figure", result.status or "no valid case to draw")
+        try:
+            from .figure import write_case_figure
+        except ImportError as exc:
+            raise InputError("figure", f"needs matplotlib, which is not installed ({exc})"
+                             ) from None
+        given = {spec.name: self.texts[spec.name] for spec in WINDOW_PARAMETERS}
+        with quiet_numerics():
+            write_case_figure(path, result.case, kind="speed", given=given)
+        return f"saved {path}"
+
     def title(self, result: FormResult) -> str:
         """The window title: the answer, so that it shows in the task bar too."""
         if result.ok:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import tkinter as tk
 from tkinter import ttk
 
-from .calc import SPEED_UNIT_NAMES
+from .calc import SPEED_UNIT_NAMES, InputError
 from .form import FIELDS, CalculatorForm
 
 __all__ = ["CalculatorWindow", "run"]
@@ -86,6 +86,13 @@ class CalculatorWindow:
         ttk.Label(out, textvariable=self.status_var, foreground=_ERROR_FG, wraplength=640).grid(
             row=11, column=0, columnspan=3, sticky="w", pady=(6, 0)
         )
+        buttons = ttk.Frame(frame)
+        buttons.grid(row=len(FIELDS) + 2, column=0, columnspan=4, sticky="w", pady=(8, 0))
+        self.figure_button = ttk.Button(buttons, text="Save figure (PNG)...",
+                                        command=self._ask_figure)
+        self.figure_button.pack(side="left")
+        self.saved_var = tk.StringVar(value="")
+        ttk.Label(buttons, textvariable=self.saved_var).pack(side="left", padx=8)
         self.entries["throw"].focus_set()
         self.refresh()
 
@@ -111,6 +118,27 @@ class CalculatorWindow:
         self.form.set_collision(self.collision_var.get())
         self.refresh()
 
+    def _ask_figure(self) -> None:
+        from tkinter import filedialog
+
+        path = filedialog.asksaveasfilename(
+            parent=self.root, title="Save the throw-speed figure", defaultextension=".png",
+            filetypes=[("PNG image", "*.png")], initialfile="pedthrow-case.png",
+        )
+        if path:
+            self.save_figure(path)
+
+    def save_figure(self, path) -> bool:
+        """Write the current case's throw-speed figure to ``path``; the outcome is shown
+        beside the button (no dialog). Returns whether it was written."""
+        try:
+            message = self.form.save_figure(path)
+        except (InputError, OSError) as exc:
+            self.saved_var.set(f"not saved: {exc}")
+            return False
+        self.saved_var.set(message)
+        return True
+
     def close(self) -> None:
         self.root.destroy()
 
@@ -133,6 +161,7 @@ class CalculatorWindow:
                 var.set(text)
         self.status_var.set(result.status)
         self.root.title(self.form.title(result))
+        self.figure_button.state(["!disabled"] if result.ok else ["disabled"])
         self.result = result
         return result
 
