@@ -151,12 +151,8 @@ def build(book: Book) -> None:
     ws[f"B{r}"] = pt.G
     ws[f"B{r}"].fill = CONST_FILL
     nm("g_si", ws, f"B{r}")
-    for col in "DFG":
-        ws.column_dimensions[col].width = 8
-    widths(ws, {"A": 14, "B": 30, "C": 24, "D": 11, "E": 11, "H": 9, "I": 9})
-    for col in "JKLMNOPQR":
-        ws.column_dimensions[col].width = 12
-    ws.column_dimensions["G"].width = 10
+    widths(ws, {"A": 14, "B": 30, "C": 24, "D": 11, "E": 11, "F": 8, "G": 10, "H": 9, "I": 9}
+           | {col: 12 for col in "JKLMNOPQR"})
     protect(ws)
     print_setup(ws, f"A1:R{print_end}")
 

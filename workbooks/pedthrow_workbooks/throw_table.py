@@ -41,7 +41,8 @@ _PARAMS = [
     ("theta", "Launch angle θ", "deg", FMT_ANGLE, "ABS(X)<90", "-90 < θ < 90"),
     ("phi", "Road grade φ (+ uphill)", "deg", FMT_ANGLE, "ABS(X)<90", "-90 < φ < 90"),
     ("h", "cg height h", "length", FMT_SI, "X>=0", ">= 0"),
-    ("f_p", "Drag factor f_p", "-", FMT_FACTOR, "X>0", "> 0 and > tan|φ|"),
+    ("f_p", "Drag factor f_p", "-", FMT_FACTOR, "AND(X>0,X*{c}_cos_phi>ABS({c}_sin_phi))",
+     "> 0 and > tan|φ|"),
     ("mu", "Impulse ratio μ", "-", FMT_FACTOR, "X>=0", ">= 0 (blank: = f_p)"),
     ("alpha", "Speed ratio α", "-", FMT_FACTOR, "X>0", "> 0"),
     ("x_L", "Travel x_L", "length", FMT_SI, "X>=0", ">= 0 (wrap blank: Fig 3)"),
@@ -107,7 +108,7 @@ def build(book: Book, *, units: str = "km/h", first: float = 10.0, step: float =
                                                         ("C", "F", "I", "forward")):
             input_cell(ws, f"{col_in}{r}", overrides.get((collision, key)))
             nm(f"{collision}_input_{key}", ws, f"{col_in}{r}")
-            test = domain.replace("X", f"{col_in}{r}")
+            test = domain.replace("X", f"{col_in}{r}").replace("{c}", collision)
             validate(ws, f"{col_in}{r}", kind="custom",
                      formula1=f"AND(ISNUMBER({col_in}{r}),{test})", title=label,
                      message=f"{label}: {domain_text}.")
