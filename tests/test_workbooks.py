@@ -56,6 +56,7 @@ UDF_CALL = re.compile(r"\b(" + "|".join(UDF_NAMES) + r")\(", re.IGNORECASE)
 # UDF against its built-in twin and the core, in the formulas package: the 1e-9
 # relative. Both evaluate the same closed form in doubles (or the core's exact inverse,
 # converged to ~2e-15), so anything above 1e-12 would be a wrong formula, not rounding.
+# Measured worst: 7.9e-16 UDF against twin, 5.3e-16 UDF against the core.
 REL_FORMULAS = 1e-9
 # LibreOffice writes 15 significant digits: rounding to 15 digits is up to 5e-15 relative
 # (5e-16 to 5e-15 depending on the leading digit), and the built-in formulas order their
