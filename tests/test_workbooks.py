@@ -49,7 +49,7 @@ UDF_NAMES = (
     "THROW_DISTANCE", "VEHICLE_SPEED", "THROW_DETAILS", "FEQ", "HILL_FP", "HILL_DRAG",
     "RECON_A", "RECON_B", "INDEX_SPEED", "INDEX_THROW", "SEARLE_MIN", "SEARLE_MAX",
     "REST_GAP", "PEDTHROW_VERSION",
-)
+) + tuple(EXCEL_FUNCTIONS or ())  # the contract's names, and any the add-in adds
 UDF_CALL = re.compile(r"\b(" + "|".join(UDF_NAMES) + r")\(", re.IGNORECASE)
 
 # Tolerances.
