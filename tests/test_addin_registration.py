@@ -25,6 +25,9 @@ VBA_RESERVED = {"function", "sub", "end", "if", "then", "else", "for", "next", "
                 "error", "date", "string", "integer", "double", "variant", "object", "type",
                 "property", "optional", "paramarray", "call", "set", "let", "get", "with",
                 "len", "mid", "left", "right", "val", "name", "open", "close", "print", "me"}
+# Functions whose arguments are single values (xlwings' default conversion), not ranges.
+SCALAR_ARGUMENTS = {"PEDTHROW_REASON", "THROW_DETAILS_HEADER", "SPEED_RANGE_HEADER",
+                    "THROW_FIT_HEADER"}
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +105,7 @@ def test_argument_names_descriptions_and_array_handling(registered):
             assert arg["name"].lower() not in VBA_RESERVED, arg["name"]
             assert not arg["doc"].startswith("Positional argument"), (name, arg["name"])
             assert 0 < len(arg["doc"]) <= EXCEL_LIMIT, (name, arg["name"])
-            if name not in ("PEDTHROW_REASON", "THROW_DETAILS_HEADER") or arg["vararg"]:
+            if name not in SCALAR_ARGUMENTS or arg["vararg"]:
                 assert arg["options"].get("ndim") == 2, (name, arg["name"])
                 assert arg["options"].get("err_to_str") is True, (name, arg["name"])
     speed = registered.THROW_DISTANCE.__xlfunc__["args"]
@@ -157,6 +160,13 @@ def test_import_functions_writes_the_vba_wrappers(imported, registered):
     assert "Function VEHICLE_SPEED(throw, Optional collision" in vba
     assert "Function PEDTHROW_REASON(function_name, ParamArray args())" in vba
     assert "Function PEDTHROW_VERSION()" in vba
+    assert re.search(r"Function SPEED_RANGE\(throw, Optional collision, .*Optional mu, "
+                     r"Optional units, Optional samples, Optional seed, Optional preset, "
+                     r"Optional low_percentile, Optional high_percentile\)", vba)
+    assert re.search(r"Function THROW_FIT\(speeds, throws, Optional collision, Optional units, "
+                     r".*Optional f_p_min, Optional f_p_max\)", vba)
+    assert "Function THROW_FIT_NOTES(speeds, throws, Optional collision" in vba
+    assert "Function THROW_FIT_HEADER(Optional collision, Optional units)" in vba
     for name in registered.EXCEL_FUNCTIONS:
         assert f'XLPy.CallUDF("{registered.__name__}", "{name}"' in vba
 
@@ -174,3 +184,5 @@ def test_import_functions_sets_the_function_wizard_texts(imported, registered):
         assert (kw["ArgumentDescriptions"] or []) == docs
     assert "Eqs 1-10" in options["THROW_DISTANCE"]["Description"]
     assert "m/s" in options["THROW_DISTANCE"]["ArgumentDescriptions"][0]
+    assert "spread" in options["SPEED_RANGE"]["ArgumentDescriptions"][0]
+    assert "Eqs 22" in options["THROW_FIT"]["Description"]

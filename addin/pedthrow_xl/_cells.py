@@ -12,6 +12,10 @@ rows. A cell value is one of
   is a wrong type, so booleans are refused (``#VALUE!``) wherever a number belongs;
 * ``datetime`` (a date-formatted cell) or anything else: a wrong type.
 
+A *spread* argument (the parameters of ``SPEED_RANGE``) also takes the text of a
+distribution, ``"N(0.8, 0.2)"``, ``"TN(0.8, 0.2, 0.5, 1.1)"`` or ``"U(0.7, 0.8)"``, read by
+:func:`pedthrow.parse_distribution` (``read_argument(..., spread=True)``).
+
 :func:`read_argument` turns one argument into a :class:`Cells` verdict (numbers, which cells
 are empty, which carry an error), :func:`broadcast` aligns the arguments like Excel's own
 array arithmetic (a single cell or a single row/column stretches, a shorter range leaves
@@ -24,6 +28,7 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
+from pedthrow import parse_distribution
 
 __all__ = [
     "EXCEL_ERRORS",
@@ -125,6 +130,21 @@ def _number_verdict(value, name: str):
     )
 
 
+def _spread_verdict(value, name: str):
+    """(float or distribution, empty, error) for one cell of a spread argument: a number, a
+    blank, or distribution text. Text that is no distribution is ``#VALUE!``; a distribution
+    whose numbers are impossible (sd < 0, low > high) is ``#NUM!``."""
+    if isinstance(value, str) and value and value not in EXCEL_ERRORS:
+        try:
+            parsed = parse_distribution(value)
+        except ValueError as exc:
+            reason = f"{name}: {exc}"
+            unreadable = str(exc).startswith(("cannot read", "a distribution must"))
+            return np.nan, False, value_error(reason) if unreadable else num_error(reason)
+        return parsed, False, None
+    return _number_verdict(value, name)
+
+
 def _text_verdict(value, name: str, choices: dict[str, str]):
     """(canonical str, empty, error) for one cell of a text argument; ``choices`` maps the
     accepted spellings (lower case, no surrounding blanks) to the canonical name."""
@@ -166,25 +186,36 @@ def _rows(value):
 _FAST_NUMBER_TYPES = {float, int}
 
 
-def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Cells:
-    """The :class:`Cells` verdict of one UDF argument (``choices`` for text arguments)."""
+def read_argument(value, name: str, choices: dict[str, str] | None = None, *,
+                  spread: bool = False) -> Cells:
+    """The :class:`Cells` verdict of one UDF argument (``choices`` for text arguments,
+    ``spread`` for an argument that may also hold distribution text; its ``value`` is then
+    an object array of floats and distributions)."""
     if value is None:
         return Cells(None, "" if choices else np.nan, True, None)
     if type(value) is float and choices is None:
         return Cells(None, value, False, None)
     if type(value) is list and len(value) == 1 and type(value[0]) is list and len(value[0]) == 1:
-        return read_argument(value[0][0], name, choices)  # one cell, as xlwings passes it
+        # one cell, as xlwings passes it
+        return read_argument(value[0][0], name, choices, spread=spread)
     rows = _rows(value)
     if isinstance(rows, ExcelError):
         return Cells(None, np.nan, False, ExcelError(rows, f"{name}: {rows.reason}"))
     if rows is None:
+        if spread:
+            return Cells(None, *_spread_verdict(value, name))
         if choices is None:
             return Cells(None, *_number_verdict(value, name))
         return Cells(None, *_text_verdict(value, name, choices))
     shape = (len(rows), len(rows[0]))
     if shape == (1, 1):  # a single cell stretches as a 1x1 range does
-        return read_argument(rows[0][0], name, choices)
+        return read_argument(rows[0][0], name, choices, spread=spread)
     flat = list(itertools.chain.from_iterable(rows))
+    if spread:
+        parts = [_spread_verdict(cell, name) for cell in flat]
+        values = np.empty(len(parts), dtype=object)
+        values[:] = [p[0] for p in parts]
+        return _cells_of(shape, parts, values)
     if choices is None and set(map(type, flat)) <= _FAST_NUMBER_TYPES:
         try:
             numbers = np.array(flat, dtype=float).reshape(shape)
@@ -197,6 +228,11 @@ def read_argument(value, name: str, choices: dict[str, str] | None = None) -> Ce
     else:
         parts = [_text_verdict(cell, name, choices) for cell in flat]
     values = np.array([p[0] for p in parts], dtype=float if choices is None else object)
+    return _cells_of(shape, parts, values)
+
+
+def _cells_of(shape, parts, values) -> Cells:
+    """Cells from per-cell (value, empty, error) verdicts."""
     empty = np.array([p[1] for p in parts], dtype=bool)
     errors = np.empty(len(parts), dtype=object)
     errors[:] = [p[2] for p in parts]

@@ -7,11 +7,16 @@ core with ``errors="report"`` once for every distinct combination of text argume
 empty cells (once in the common case: a column of measurements with parameters in single
 cells), and converts the result back. Out-of-domain cells become ``#NUM!``, wrong types
 ``#VALUE!``, cells beyond a shorter range ``#N/A``; every error keeps its reason.
+
+Two variants share these steps: :class:`CaseUdf` calls the core once per cell with one case
+(numbers or distributions, for a Monte Carlo range), and :class:`DataUdf` reads whole ranges
+as one data set (for a fit) and returns one row.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
@@ -28,7 +33,8 @@ from ._cells import (
     value_error,
 )
 
-__all__ = ["Param", "Udf", "Result", "UNIT_CHOICES", "single_output"]
+__all__ = ["Param", "Udf", "CaseUdf", "DataUdf", "DataResult", "Result", "UNIT_CHOICES",
+           "single_output"]
 
 UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
 """Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
@@ -52,7 +58,8 @@ class Param:
     ``core`` is the keyword of the core function it feeds (None for ``units``), ``unit`` its
     kind (``"speed"``, ``"length"``, ``"mass"`` or None for angles and ratios), ``choices``
     the accepted spellings of a text argument, ``default`` an SI value for an empty cell
-    where the core function has no default of its own.
+    where the core function has no default of its own; ``spread`` marks an argument whose
+    cells may also hold distribution text (``"N(0.8, 0.2)"``, :class:`CaseUdf` only).
     """
 
     name: str
@@ -62,6 +69,7 @@ class Param:
     required: bool = False
     choices: Mapping[str, str] | None = None
     default: float | None = None
+    spread: bool = False
 
 
 @dataclass
@@ -98,8 +106,8 @@ class Udf:
 
     # -- evaluation --------------------------------------------------------------------
     def evaluate(self, args) -> Result:
-        cells = [read_argument(a, p.name, p.choices) for a, p in zip(args, self.params,
-                                                                      strict=True)]
+        cells = [read_argument(a, p.name, p.choices, spread=p.spread)
+                 for a, p in zip(args, self.params, strict=True)]
         shape, cells = broadcast(cells)
         if shape is None:
             result = self._evaluate_single(cells)
@@ -321,3 +329,175 @@ def _from_si(column: np.ndarray, kind: str, system: Mapping[str, str]) -> np.nda
         return np.asarray(from_si(column * math.sqrt(to_si(1.0, system["length"])),
                                   system["speed"]))
     return column
+
+
+def _case_si(value, unit: str | None, system: Mapping[str, str]):
+    """One case's value in SI: a number converted, a distribution scaled (``dist.scaled``)."""
+    if unit is None:
+        return value if hasattr(value, "scaled") else float(value)
+    factor = to_si(1.0, system[unit])
+    return value.scaled(factor) if hasattr(value, "scaled") else to_si(value, system[unit])
+
+
+@dataclass(frozen=True)
+class CaseUdf(Udf):
+    """A UDF whose core function takes one case at a time: every argument one number, text
+    or distribution (arguments with ``spread``), never arrays. Arguments broadcast as for
+    :class:`Udf`; each cell of the result is one core call, which raises ValueError for bad
+    input (no ``errors="report"``)."""
+
+    def _group_codes(self, flat):
+        return None  # each cell is its own call anyway
+
+    def _run_group(self, flat, values, errors, index, n):
+        for i in (range(n)[index] if isinstance(index, slice) else index):
+            Udf._run_group(self, flat, values, errors, np.array([i]), n)
+
+    def _core_arguments(self, cells: list[Cells], first: int, index):
+        units = _DEFAULT_UNITS
+        for p, c in zip(self.params, cells, strict=True):
+            if p.core is None:
+                units = (c.value if c.single else c.value[first]) or _DEFAULT_UNITS
+        system = UNIT_SYSTEMS[units]
+        kwargs = {}
+        for p, c in zip(self.params, cells, strict=True):
+            empty = c.empty if isinstance(c.empty, bool) else bool(c.empty[first])
+            if p.core is None or (empty and p.default is None):
+                continue
+            value = p.default if empty else (c.value if c.single else c.value[first])
+            kwargs[p.core] = value if p.choices is not None or empty else _case_si(
+                value, p.unit, system)
+        return kwargs, units
+
+    def _call_core(self, kwargs: dict, units: str):
+        with np.errstate(all="ignore"):
+            value = self.core(**kwargs)
+            system = UNIT_SYSTEMS[units]
+            columns = [_from_si(np.asarray(column, dtype=float), kind, system)
+                       for kind, column in zip(self.outputs, self.pick(value), strict=True)]
+        return columns, ""
+
+
+@dataclass
+class DataResult:
+    """A :class:`DataUdf`'s evaluation: ``error`` for the whole call, or ``row`` (values in
+    the call's units and per-cell :class:`ExcelError`), ``kinds`` of its cells and ``value``
+    the core's result."""
+
+    error: ExcelError | None = None
+    row: list = field(default_factory=list)
+    kinds: list = field(default_factory=list)
+    value: object = None
+
+
+@dataclass(frozen=True)
+class DataUdf:
+    """A UDF over one data set: the first ``data`` arguments are ranges paired cell by cell
+    (row-major), whose pairs of blank cells are dropped; the other arguments are single
+    cells. One core call with the data as 1-D SI arrays; the result is one row, whose cells
+    ``columns(value, units)`` lists as ``(label, number in SI, kind, reason if missing)``.
+    A number that is NaN is the cell's ``#N/A`` with that reason. Any bad data cell, a
+    half-blank pair or ranges of different sizes make the whole call an error."""
+
+    name: str
+    params: tuple[Param, ...]
+    core: Callable
+    columns: Callable
+    data: int = 2
+
+    def evaluate(self, args) -> DataResult:
+        cells = [read_argument(a, p.name, p.choices)
+                 for a, p in zip(args, self.params, strict=True)]
+        for p, c in zip(self.params[self.data:], cells[self.data:], strict=True):
+            if not c.single:
+                return DataResult(value_error(f"{p.name}: one cell, not a range"))
+        columns = []
+        for c in cells[: self.data]:
+            if c.single and c.error is not None:
+                return DataResult(c.error)
+            columns.append(_flatten(c, c.value.size) if not c.single else Cells(
+                (1, 1), np.array([c.value], dtype=float), np.array([bool(c.empty)]), None))
+        sizes = [c.value.size for c in columns]
+        if len(set(sizes)) > 1:
+            names = " and ".join(p.name for p in self.params[: self.data])
+            return DataResult(value_error(
+                f"{names} must be ranges of the same size, one pair per test (got "
+                f"{' and '.join(map(str, sizes))} cells)"))
+        n = sizes[0]
+        empty = np.array([np.broadcast_to(np.asarray(c.empty), (n,)) for c in columns])
+        for p, c in zip(self.params[: self.data], columns, strict=True):
+            if c.error is not None:
+                k = next(i for i, e in enumerate(c.error) if e is not None)
+                e = c.error[k]
+                return DataResult(ExcelError(e, f"{e.reason} (cell {k + 1} of {p.name})"))
+        half = np.flatnonzero(empty.any(axis=0) & ~empty.all(axis=0))
+        if half.size:
+            k = int(half[0])
+            blank = [p.name for p, e in zip(self.params, empty[:, k], strict=False) if e]
+            return DataResult(value_error(
+                f"cell {k + 1}: {' and '.join(blank)} is blank but its pair is not: give "
+                "both or neither (blank pairs are dropped)"))
+        keep = ~empty.all(axis=0)
+        if not keep.any():
+            return DataResult(value_error(
+                f"no test data: {' and '.join(p.name for p in self.params[: self.data])} "
+                "are blank"))
+        single = [(p, c) for p, c in zip(self.params[self.data:], cells[self.data:],
+                                         strict=True)]
+        first_error = next((c.error for _, c in single if c.error is not None), None)
+        if first_error is not None:
+            return DataResult(first_error)
+        units = next((c.value for p, c in single if p.core is None), "") or _DEFAULT_UNITS
+        system = UNIT_SYSTEMS[units]
+        kwargs = {}
+        for p, c in zip(self.params[: self.data], columns, strict=True):
+            kwargs[p.core] = to_si(np.asarray(c.value[keep], dtype=float), system[p.unit])
+        for p, c in single:
+            if p.core is None or c.empty:
+                continue
+            kwargs[p.core] = c.value if p.choices is not None else _case_si(
+                c.value, p.unit, system)
+        try:
+            with np.errstate(all="ignore"):
+                value = self.core(**kwargs)
+        except ValueError as exc:
+            return DataResult(num_error(self._explain(str(exc), units, np.flatnonzero(keep))))
+        row, kinds = [], []
+        for _label, number, kind, missing in self.columns(value, units):
+            number = float(_from_si(np.asarray(number, dtype=float), kind, system))
+            if not math.isfinite(number):
+                row.append(ExcelError("#N/A", missing))
+            else:
+                row.append(bool(number) if kind == "bool" else number)
+            kinds.append(kind)
+        return DataResult(None, row, kinds, value)
+
+    def _explain(self, reason: str, units: str, kept: np.ndarray) -> str:
+        """The core's reason with its data index (of the data without blank pairs) turned
+        into the cell's place in the range."""
+        names = "|".join(re.escape(p.core) for p in self.params[: self.data])
+
+        def cell(match):
+            k = int(match.group(2))
+            where = f"cell {kept[k] + 1}" if k < kept.size else f"value {k + 1}"
+            return f"{self.excel_name(match.group(1))} {where}"
+
+        reason = re.sub(rf"\b({names})\[(\d+)\]", cell, reason)
+        if units != _DEFAULT_UNITS:
+            reason += " [the core states data in m/s and m]"
+        return reason
+
+    def excel_name(self, core: str) -> str:
+        return next((p.name for p in self.params if p.core == core), core)
+
+    def to_excel(self, result: DataResult):
+        """The whole call's error value, or one row (a 2-D list of one row)."""
+        return result.error if result.error is not None else [list(result.row)]
+
+    def to_reasons(self, result: DataResult):
+        """The whole call's reason, or one reason per cell of the row (``""`` where a
+        number)."""
+        if result.error is not None:
+            return _fit(result.error.reason)
+        return [[_fit(cell.reason) if isinstance(cell, ExcelError) else ""
+                 for cell in result.row]]

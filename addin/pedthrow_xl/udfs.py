@@ -30,15 +30,17 @@ collision type's default)::
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import inspect
+import math
 
 import pedthrow as pt
 import xlwings as xw
 from pedthrow.units import UNIT_SYSTEMS
 
-from ._cells import ExcelError, read_argument, value_error
-from ._engine import UNIT_CHOICES, Param, Udf, single_output
+from ._cells import ExcelError, num_error, read_argument, value_error
+from ._engine import UNIT_CHOICES, CaseUdf, DataUdf, Param, Udf, _fit, single_output
 
 __all__ = [
     "CATEGORY",
@@ -111,13 +113,20 @@ OPTIONAL_THROW = Param("throw", f"Measured throw distance s_p, {_LENGTH} (blank:
 
 
 def excel_function(name: str, description: str, core, params: tuple[Param, ...],
-                   outputs=("length",), pick=None):
+                   outputs=("length",), pick=None, *, kind=Udf):
     """Build the Excel function ``name`` and register it with xlwings.
 
-    ``core`` is called with the arguments' core keywords in SI and ``errors="report"``;
-    ``outputs`` and ``pick`` say what it returns (see :class:`pedthrow_xl._engine.Udf`).
+    ``core`` is called with the arguments' core keywords in SI and ``errors="report"``
+    (``kind=CaseUdf``: one case per call, raising ValueError); ``outputs`` and ``pick`` say
+    what it returns (see :class:`pedthrow_xl._engine.Udf`).
     """
-    udf = Udf(name, params, core, tuple(outputs), pick or single_output)
+    return _excel_callable(kind(name, params, core, tuple(outputs), pick or single_output),
+                           description)
+
+
+def _excel_callable(udf, description: str):
+    """The Python function of ``udf`` as Excel calls it, registered with xlwings."""
+    name, params = udf.name, udf.params
     signature = inspect.Signature([
         inspect.Parameter(p.name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
                           default=inspect.Parameter.empty if p.required else None)
@@ -237,10 +246,197 @@ MIN_THROW = excel_function(
     "VEHICLE_SPEED refuses shorter throws with #NUM! (m or ft).",
     pt.minimum_throw, MODEL + (UNITS,))
 
+# -- issue 6: speed ranges (Monte Carlo) and fits to test data ------------------------------
+DEFAULT_SAMPLES = 50_000
+"""Samples of SPEED_RANGE when ``samples`` is blank: about 10-30 ms per recalculation on a
+2-core machine, the 5th percentile within about 0.1 km/h (1 sd over seeds) for the Fig 6
+spreads (README, measured with benchmarks/bench_addin.py)."""
+DEFAULT_SEED = 1
+"""Seed of SPEED_RANGE when ``seed`` is blank: a fixed seed, so that a sheet shows the same
+range on every recalculation (the core's own default, a fresh seed, would change it)."""
+SAMPLE_LIMITS = (1_000, 1_000_000)
+"""Fewest samples (fewer make the 5th percentile a guess) and most (10^6 take about 0.5 s;
+more would stall Excel's recalculation) of SPEED_RANGE."""
+_SEED_LIMIT = 2**53  # whole numbers a worksheet cell holds exactly
+
+_SPREAD_NOTE = ' A number, or a spread as text: "N(mean, sd)", "TN(mean, sd, low, high)", ' \
+    '"U(low, high)".'
+
+
+def _spread(param: Param, doc: str | None = None) -> Param:
+    return dataclasses.replace(param, doc=(doc or param.doc) + _SPREAD_NOTE, spread=True)
+
+
+RANGE_THROW = _spread(THROW, f"Measured throw distance s_p, first contact to rest, {_LENGTH}.")
+RANGE_MODEL = (COLLISION, *(_spread(p) for p in MODEL[1:]))
+SAMPLES = Param("samples", f"Number of Monte Carlo samples, {SAMPLE_LIMITS[0]:,} to "
+                f"{SAMPLE_LIMITS[1]:,} (blank: {DEFAULT_SAMPLES:,}); the sampling error of the "
+                "percentiles falls as 1/sqrt(samples).", "n")
+SEED = Param("seed", f"Seed of the random draws, a whole number >= 0 (blank: {DEFAULT_SEED}): "
+             "the same seed gives the same range on every recalculation.", "seed")
+PRESET = Param("preset", '"fig6": the paper\'s Fig 6 spreads, f_p ~ N(0.80, 0.20) and theta ~ '
+               "N(4.21, 0.80), for those of the two left blank (blank: no preset).", "preset",
+               choices={name.lower(): name for name in pt.SPREAD_PRESETS})
+LOW_PERCENTILE = Param("low_percentile", "Percentile of the low speed, >= 0 and < 50 (blank: 5).",
+                       "low")
+HIGH_PERCENTILE = Param("high_percentile", "Percentile of the high speed, > 50 and <= 100 "
+                        "(blank: 95).", "high")
+
+
+def _whole_number(name: str, value, default: int, low: int, high: int) -> int:
+    if value is None:
+        return default
+    if not (math.isfinite(value) and float(value).is_integer() and low <= value <= high):
+        raise ValueError(f"{name} must be a whole number from {low:,} to {high:,} "
+                         f"(got {value:.15g})")
+    return int(value)
+
+
+def _percentiles(low, high) -> tuple[float, float, float]:
+    low = 5.0 if low is None else float(low)
+    high = 95.0 if high is None else float(high)
+    if not 0.0 <= low < 50.0:
+        raise ValueError(f"low_percentile must be >= 0 and < 50 (got {low:.15g})")
+    if not 50.0 < high <= 100.0:
+        raise ValueError(f"high_percentile must be > 50 and <= 100 (got {high:.15g})")
+    return low, 50.0, high
+
+
+def speed_range_case(*, s_p, preset="", n=None, seed=None, low=None, high=None, **params):
+    """One SPEED_RANGE case: ``pt.speed_range`` with the add-in's defaults (samples, a fixed
+    seed, 5/50/95 %) and the preset's spreads for the parameters left out. SI in and out."""
+    for name, spread in pt.SPREAD_PRESETS[preset].items() if preset else ():
+        params.setdefault(name, spread)  # a value or spread in the cell wins over the preset
+    return pt.speed_range(
+        s_p, n=_whole_number("samples", n, DEFAULT_SAMPLES, *SAMPLE_LIMITS),
+        seed=_whole_number("seed", seed, DEFAULT_SEED, 0, _SEED_LIMIT),
+        percentiles=_percentiles(low, high), **params)
+
+
+SPEED_RANGE = excel_function(
+    "SPEED_RANGE",
+    "Monte Carlo range of the impact speed for a throw: one row, low (5 %), median, high "
+    "(95 %), each draw solved with the exact inverse (Eqs 1-10). Parameters as numbers or "
+    'spreads ("N(0.8, 0.2)"). Fixed seed.',
+    speed_range_case,
+    (RANGE_THROW, *RANGE_MODEL, UNITS, SAMPLES, SEED, PRESET, LOW_PERCENTILE, HIGH_PERCENTILE),
+    outputs=("speed", "speed", "speed"), pick=lambda r: (r.low, r.median, r.high),
+    kind=CaseUdf)
+
+
+# THROW_FIT: the figures of fit_test_data(...).summary(), in this order, with their kinds.
+_FIT_TAIL = {
+    "A_model": "recon_a", "B_model": "length", "mean_model": "length", "sd_model": "length",
+    "f_eq": "none", "se_f_eq": "none", "mean_index": "length", "sd_index": "length",
+    "A": "recon_a", "se_A": "recon_a", "B": "length", "se_B": "length",
+    "mean_reconstruction": "speed", "sd_reconstruction": "speed",
+    "f_p_eq24": "none", "f_p_eq24_physical": "bool",
+}
+_FIT_OWNER = {**dict.fromkeys(("f_eq", "se_f_eq", "mean_index", "sd_index"), "index"),
+              **dict.fromkeys(("A", "se_A", "B", "se_B", "mean_reconstruction",
+                               "sd_reconstruction", "f_p_eq24", "f_p_eq24_physical"),
+                              "reconstruction")}
+_DEGREES = {"theta", "se_theta"}
+
+
+def throw_fit_columns(collision: str) -> list[tuple[str, str]]:
+    """(summary key, kind) of each cell of THROW_FIT's row for ``collision``."""
+    head = [("n", "none")]
+    for name in pt.DEFAULT_FITTED[collision]:
+        head += [(name, "none"), (f"se_{name}", "none"), (f"{name}_at_bound", "bool")]
+    return head + list(_FIT_TAIL.items())
+
+
+def _fit_cells(fit, units: str):
+    """THROW_FIT's row: (key, SI value, kind, reason if the value is NaN)."""
+    summary = fit.summary()
+    columns = throw_fit_columns(fit.model.collision)
+    if [key for key, _ in columns] != list(summary):  # the core changed its summary
+        raise RuntimeError("THROW_FIT's columns no longer match fit_test_data().summary()")
+    cells = []
+    for key, kind in columns:
+        notes = getattr(fit, _FIT_OWNER.get(key, "model"), None)
+        notes = getattr(notes, "notes", ())
+        why = f"{key} is not determined by these data" + (f": {notes[0]}" if notes else "")
+        cells.append((key, summary[key], kind, why))
+    return cells
+
+
+def fit_case(*, speeds, throws, collision="wrap", f_p_min=None, f_p_max=None, **fixed):
+    """``pt.fit_test_data`` with the f_p bounds given as two cells (SI)."""
+    bounds = None
+    if f_p_min is not None or f_p_max is not None:
+        low, high = pt.DEFAULT_FIT_BOUNDS["f_p"]
+        low = low if f_p_min is None else f_p_min
+        high = high if f_p_max is None else f_p_max
+        if not low < high:
+            raise ValueError(f"f_p_min must be below f_p_max (got {low:g} and {high:g})")
+        bounds = {"f_p": (low, high)}
+    return pt.fit_test_data(speeds, throws, collision=collision, bounds=bounds, **fixed)
+
+
+_FIT_BOUNDS_F_P = pt.DEFAULT_FIT_BOUNDS["f_p"]
+FIT_PARAMS = (
+    Param("speeds", f"Measured impact speeds of the tests, {_SPEED}: a column or any range; "
+          "rows blank in both speeds and throws are dropped.", "speeds", "speed",
+          required=True),
+    Param("throws", f"Measured throw distances of the same tests, {_LENGTH}, paired cell by "
+          "cell with speeds.", "throws", "length", required=True),
+    Param("collision", '"wrap" (default: fits f_p and theta) or "forward" (fits f_p and '
+          "alpha); presets every parameter left blank.", "collision",
+          choices={c: c for c in pt.COLLISION_TYPES}),
+    UNITS,
+    Param("theta", "Fixed launch angle, deg, for forward fits (blank: "
+          f"{_FWD['theta']:g}); wrap fits it: leave blank.", "theta"),
+    H,
+    Param("alpha", "Fixed speed ratio alpha, dimensionless, for wrap fits (blank: "
+          f"{_WRAP['alpha']:g}); forward fits it: leave blank.", "alpha"),
+    PHI, X_L, M_C, M_P,
+    Param("f_p_min", f"Lower bound of the fitted f_p (blank: {_FIT_BOUNDS_F_P[0]:g}, as the "
+          "paper: Q has a trough along which theta or alpha trades off f_p).", "f_p_min"),
+    Param("f_p_max", f"Upper bound of the fitted f_p (blank: {_FIT_BOUNDS_F_P[1]:g}).",
+          "f_p_max"),
+)
+
+THROW_FIT = _excel_callable(
+    DataUdf("THROW_FIT", FIT_PARAMS, fit_case, lambda fit, units: _fit_cells(fit, units)),
+    "Fits the throw model to test data (speeds, throws), Eqs 22 (f_p, theta or alpha), 23 (A, "
+    "B), 13 (f_eq), 24: one row of 23 figures, labels THROW_FIT_HEADER(). #N/A: no standard "
+    "error; see THROW_FIT_NOTES.")
+
+
+def _fit_notes(fit) -> list[str]:
+    return ([f"Eq 22: {note}" for note in fit.model.notes]
+            + [note if note.startswith("Eq ") else f"Eq 23: {note}"
+               for note in fit.reconstruction.notes])
+
+
+@dataclasses.dataclass(frozen=True)
+class _NotesUdf(DataUdf):
+    """THROW_FIT's notes: one cell per note, in a column."""
+
+    def to_excel(self, result):
+        if result.error is not None:
+            return result.error
+        return [[_fit(note)] for note in _fit_notes(result.value)] or [[""]]
+
+    def to_reasons(self, result):
+        if result.error is not None:
+            return _fit(result.error.reason)
+        return [[""] for _ in _fit_notes(result.value)] or [[""]]
+
+
+THROW_FIT_NOTES = _excel_callable(
+    _NotesUdf("THROW_FIT_NOTES", FIT_PARAMS, fit_case, lambda fit, units: []),
+    "Notes on THROW_FIT's figures (same arguments), one per cell in a column: a parameter at "
+    'its bound, a trough (f_p and theta correlated), Eq 24 not physical; "" when none.')
+
+
 _UDFS = {
     f.__name__: f.udf
     for f in (THROW_DISTANCE, VEHICLE_SPEED, THROW_DETAILS, FEQ, HILL_FP, HILL_DRAG, RECON_A,
-              RECON_B, INDEX_SPEED, INDEX_THROW, SEARLE_MIN, SEARLE_MAX, REST_GAP, MIN_THROW)
+              RECON_B, INDEX_SPEED, INDEX_THROW, SEARLE_MIN, SEARLE_MAX, REST_GAP, MIN_THROW,
+              SPEED_RANGE, THROW_FIT, THROW_FIT_NOTES)
 }
 
 
@@ -284,10 +480,68 @@ def THROW_DETAILS_HEADER(units=None):
 
 THROW_DETAILS_HEADER = _register(THROW_DETAILS_HEADER, {"units": UNITS.doc}, ranges=False)
 
+
+def _single_cells(*pairs):
+    """The values of single-cell text/number arguments, or the first ExcelError."""
+    values = []
+    for value, param in pairs:
+        verdict = read_argument(value, param.name, param.choices)
+        if not verdict.single:
+            return value_error(f"{param.name}: one cell, not a range")
+        if verdict.error is not None:
+            return verdict.error
+        values.append(None if verdict.empty else verdict.value)
+    return values
+
+
+def SPEED_RANGE_HEADER(units=None, low_percentile=None, high_percentile=None):
+    """Column headers of SPEED_RANGE with its percentiles and the speed unit of units: one row of three texts."""  # noqa: E501 (one line for Excel)
+    values = _single_cells((units, UNITS), (low_percentile, LOW_PERCENTILE),
+                           (high_percentile, HIGH_PERCENTILE))
+    if isinstance(values, ExcelError):
+        return values
+    units, low, high = values
+    try:
+        low, _, high = _percentiles(low, high)
+    except ValueError as exc:
+        return num_error(str(exc))
+    speed = UNIT_SYSTEMS[units or "m/s"]["speed"]
+    return [[f"low {low:g} % [{speed}]", f"median [{speed}]", f"high {high:g} % [{speed}]"]]
+
+
+SPEED_RANGE_HEADER = _register(
+    SPEED_RANGE_HEADER, {"units": UNITS.doc, "low_percentile": LOW_PERCENTILE.doc,
+                         "high_percentile": HIGH_PERCENTILE.doc}, ranges=False)
+
+
+def _unit_label(key: str, kind: str, system) -> str:
+    length, speed = system["length"], system["speed"]
+    unit = {"length": length, "speed": speed, "recon_a": f"{speed}/sqrt({length})"}.get(kind)
+    if key in _DEGREES:
+        unit = "deg"
+    return f"{key} [{unit}]" if unit else key
+
+
+def THROW_FIT_HEADER(collision=None, units=None):
+    """Column headers of THROW_FIT for collision (its fitted pair) with the units of units: one row of 23 texts."""  # noqa: E501 (one line for Excel)
+    values = _single_cells((collision, FIT_PARAMS[2]), (units, UNITS))
+    if isinstance(values, ExcelError):
+        return values
+    collision, units = values
+    system = UNIT_SYSTEMS[units or "m/s"]
+    return [[_unit_label(key, kind, system)
+             for key, kind in throw_fit_columns(collision or "wrap")]]
+
+
+THROW_FIT_HEADER = _register(
+    THROW_FIT_HEADER, {"collision": FIT_PARAMS[2].doc, "units": UNITS.doc}, ranges=False)
+
 EXCEL_FUNCTIONS = {
     **{name: globals()[name] for name in _UDFS},
     "PEDTHROW_REASON": PEDTHROW_REASON,
     "PEDTHROW_VERSION": PEDTHROW_VERSION,
     "THROW_DETAILS_HEADER": THROW_DETAILS_HEADER,
+    "SPEED_RANGE_HEADER": SPEED_RANGE_HEADER,
+    "THROW_FIT_HEADER": THROW_FIT_HEADER,
 }
 """Every Excel function of the add-in: ``{EXCEL_NAME: python_callable}``."""
