@@ -61,6 +61,13 @@ CONTRACT = {
     "SEARLE_MAX": "throw h mu units",
     "REST_GAP": "speed s_1 a_2 throw collision theta h f_p alpha phi x_L m_c m_p mu units",
     "PEDTHROW_VERSION": "",
+    "SPEED_RANGE": "throw collision theta h f_p alpha phi x_L m_c m_p mu units samples seed "
+                   "preset low_percentile high_percentile",
+    "SPEED_RANGE_HEADER": "units low_percentile high_percentile",
+    "THROW_FIT": "speeds throws collision units theta h alpha phi x_L m_c m_p f_p_min f_p_max",
+    "THROW_FIT_NOTES": "speeds throws collision units theta h alpha phi x_L m_c m_p f_p_min "
+                       "f_p_max",
+    "THROW_FIT_HEADER": "collision units",
 }
 
 
@@ -331,7 +338,7 @@ def test_one_bad_row_leaves_the_others_computed():
     (lambda: udfs.THROW_DISTANCE("#DIV/0!"), "#DIV/0!", "the input cell holds #DIV/0!"),
     (lambda: udfs.THROW_DISTANCE(10.0, h="#N/A"), "#N/A", "h: the input cell holds #N/A"),
     (lambda: udfs.THROW_DISTANCE(math.inf), "#NUM!", "speed (v_c0)"),
-    (lambda: udfs.THROW_DISTANCE(1e200), "#NUM!", "floating-point"),
+    (lambda: udfs.THROW_DISTANCE(1e200), "#NUM!", "<= 150 m/s"),
     (lambda: udfs.THROW_DISTANCE(10**400), "#NUM!", "too large"),
     (lambda: udfs.VEHICLE_SPEED(None), "#VALUE!", "throw: the cell is empty"),
     (lambda: udfs.VEHICLE_SPEED(0.3), "#NUM!", "minimum throw"),
@@ -396,3 +403,270 @@ def test_every_function_has_a_short_description():
     for name, function in EXCEL_FUNCTIONS.items():
         assert 20 <= len(function.__doc__) <= 255, name
         assert "\n" not in function.__doc__, name  # the wizard shows one line
+
+
+
+# -- issue 6: SPEED_RANGE, Monte Carlo through the exact inverse ----------------------------
+# Agreement with pt.speed_range is exact up to the unit conversions (same seed, same draws):
+# 1e-12 relative, as above.
+SMALL = 2000  # samples: enough to exercise the percentiles, fast enough for many calls
+
+
+def speed_range_row(r, units):
+    return [back(x, units, "speed") for x in (r.low, r.median, r.high)]
+
+
+@pytest.mark.parametrize("units", UNITS)
+def test_speed_range_is_the_core_with_spreads_in_cell_units(units):
+    """Spreads typed in the call's units (throw and h in m or ft, m_p in kg or lb) are
+    pt.speed_range with the distributions scaled to SI (dist.scaled), numbers converted."""
+    k_len, k_mass = si(1.0, units, "length"), si(1.0, units, "mass")
+    throw = pt.Normal(back(18.78, units, "length"), back(0.5, units, "length"))
+    h = pt.TruncatedNormal(*(back(x, units, "length") for x in (1.0, 0.1, 0.8, 1.2)))
+    m_p = pt.Uniform(back(60.0, units, "mass"), back(80.0, units, "mass"))
+    got = udfs.SPEED_RANGE(str(throw), None, "U(4, 8)", str(h), "N(0.74, 0.05)", None, 1.0,
+                           None, back(1400.0, units, "mass"), str(m_p), None, units, SMALL, 7)
+    want = pt.speed_range(
+        pt.parse_distribution(str(throw)).scaled(k_len), theta=pt.Uniform(4.0, 8.0),
+        h=pt.parse_distribution(str(h)).scaled(k_len), f_p=pt.Normal(0.74, 0.05), phi=1.0,
+        m_c=si(back(1400.0, units, "mass"), units, "mass"),
+        m_p=pt.parse_distribution(str(m_p)).scaled(k_mass), n=SMALL, seed=7)
+    assert len(got) == 1 and len(got[0]) == 3
+    for g, w in zip(got[0], speed_range_row(want, units), strict=True):
+        assert close(g, w)
+
+
+def test_speed_range_fig6_preset_is_the_papers_monte_carlo():
+    """preset "fig6": f_p ~ N(0.80, 0.20), theta ~ N(4.21, 0.80) (Fig 6); the README's
+    example, 18.78 m with 10^5 samples and seed 1: 46.6 / 58.4 / 66.9 km/h."""
+    got = udfs.SPEED_RANGE(18.78, preset="fig6", samples=100_000, seed=1, units="km/h")
+    want = pt.speed_range(18.78, **pt.FIG6_SPREADS, n=100_000, seed=1)
+    assert all(close(g, w) for g, w in zip(got[0], speed_range_row(want, "km/h"), strict=True))
+    assert [round(x, 1) for x in got[0]] == [46.6, 58.4, 66.9]
+
+
+def test_speed_range_defaults_are_a_fixed_seed_and_documented_samples():
+    """Blank samples and seed: DEFAULT_SAMPLES draws with DEFAULT_SEED, so a recalculation
+    gives the same figures; another seed gives other figures."""
+    assert (udfs.DEFAULT_SAMPLES, udfs.DEFAULT_SEED) == (50_000, 1)
+    got = udfs.SPEED_RANGE(18.78, preset="FIG6")
+    want = pt.speed_range(18.78, **pt.FIG6_SPREADS, n=udfs.DEFAULT_SAMPLES,
+                          seed=udfs.DEFAULT_SEED)
+    assert got == [[want.low, want.median, want.high]]
+    assert udfs.SPEED_RANGE(18.78, preset="fig6") == got
+    assert udfs.SPEED_RANGE(18.78, preset="fig6", seed=2) != got
+
+
+def test_speed_range_cells_win_over_the_preset_and_percentiles():
+    """A number or spread in a cell replaces the preset's spread of that parameter; low and
+    high percentiles are the core's (2.5/97.5 here)."""
+    got = udfs.SPEED_RANGE(18.78, f_p=0.74, preset="fig6", samples=SMALL, seed=3,
+                           low_percentile=2.5, high_percentile=97.5)
+    want = pt.speed_range(18.78, f_p=0.74, theta=pt.FIG6_SPREADS["theta"], n=SMALL, seed=3,
+                          percentiles=(2.5, 50.0, 97.5))
+    assert got == [[want.low, want.median, want.high]]
+    fixed = udfs.SPEED_RANGE(18.78, samples=SMALL)  # nothing uncertain: a point
+    assert fixed[0] == [pt.vehicle_speed(18.78)] * 3
+    assert udfs.SPEED_RANGE_HEADER("km/h", 2.5, 97.5) == [
+        ["low 2.5 % [km/h]", "median [km/h]", "high 97.5 % [km/h]"]]
+    assert udfs.SPEED_RANGE_HEADER() == [["low 5 % [m/s]", "median [m/s]", "high 95 % [m/s]"]]
+
+
+def test_speed_range_column_is_one_row_per_case():
+    """A column of throws (and a column of spreads) gives one row per case, each its own
+    single-cell call; a bad row leaves the others computed."""
+    throws = column([15.0, "N(18.78, 0.5)", 0.1, "n/a"])
+    got = udfs.SPEED_RANGE(throws, None, None, None, column(["N(0.74, 0.05)", None, None,
+                                                              None]), samples=SMALL)
+    assert udfs.SPEED_RANGE(15.0, f_p="N(0.74, 0.05)", samples=SMALL) == [got[0]]
+    assert udfs.SPEED_RANGE("N(18.78, 0.5)", samples=SMALL) == [got[1]]
+    assert [str(x) for x in got[2]] == ["#NUM!"] * 3 and "minimum throw" in got[2][0].reason
+    assert [str(x) for x in got[3]] == ["#VALUE!"] * 3 and "cannot read" in got[3][0].reason
+    reasons = udfs.PEDTHROW_REASON("SPEED_RANGE", throws, None, None, None, None, None, None,
+                                   None, None, None, None, None, SMALL)
+    assert reasons[:2] == [[""], [""]] and reasons[2] == [got[2][0].reason]
+
+
+@pytest.mark.parametrize("kwargs, code, words", [
+    ({"f_p": "N(0.8, 0.5)"}, "#NUM!", "give a TruncatedNormal"),     # 5 % of f_p below 0
+    ({"h": "U(-0.2, 0.5)"}, "#NUM!", "reaches outside h's domain"),
+    ({"throw": "N(1, 1)"}, "#NUM!", "throw (s_p) ~ N(1, 1)"),
+    ({"throw": "U(0.1, 3)"}, "#NUM!", "Monte Carlo sample leaves the model's domain"),
+    ({"f_p": "N(0.8, -0.2)"}, "#NUM!", "f_p: Normal sd must be >= 0"),
+    ({"f_p": "U(0.8, 0.7)"}, "#NUM!", "Uniform needs low <= high"),
+    ({"f_p": "N(0.8)"}, "#VALUE!", "Normal takes 2 numbers"),
+    ({"f_p": "gauss(0.8, 0.2)"}, "#VALUE!", "cannot read"),
+    ({"theta": True}, "#VALUE!", "TRUE/FALSE"),
+    ({"throw": None}, "#VALUE!", "throw: the cell is empty"),
+    ({"samples": 999.0}, "#NUM!", "samples must be a whole number from 1,000"),
+    ({"samples": 2000.5}, "#NUM!", "samples must be a whole number"),
+    ({"samples": 2e6}, "#NUM!", "to 1,000,000"),
+    ({"seed": -1.0}, "#NUM!", "seed must be a whole number"),
+    ({"seed": "x"}, "#VALUE!", "seed: text"),
+    ({"low_percentile": 50.0}, "#NUM!", "low_percentile must be >= 0 and < 50"),
+    ({"high_percentile": 101.0}, "#NUM!", "high_percentile must be > 50 and <= 100"),
+    ({"preset": "fig7"}, "#VALUE!", "preset must be one of 'fig6'"),
+    ({"units": "kmh"}, "#VALUE!", "units must be one of"),
+    ({"phi": 40.0}, "#NUM!", "f_p must exceed tan|phi|"),
+])
+def test_speed_range_bad_input_is_an_excel_error(kwargs, code, words):
+    args = {"throw": 18.78, "samples": SMALL, **kwargs}
+    row = udfs.SPEED_RANGE(**args)
+    assert len(row) == 1 and len({str(x) for x in row[0]}) == 1
+    assert error_of(row[0][0]) == code
+    assert words in row[0][0].reason
+    assert udfs.PEDTHROW_REASON("SPEED_RANGE", *[args.get(p) for p in inspect.signature(
+        udfs.SPEED_RANGE).parameters]) == row[0][0].reason
+
+
+# -- issue 6: THROW_FIT, Eqs 22-24 and 13 on pasted test data --------------------------------
+def wrap_data(n=12, seed=1, noise=1.0):
+    """Staged-test-like data: speeds 6-20 m/s, throws of the model (f_p 0.75, theta 8 deg)
+    plus normal noise of `noise` m."""
+    rng = np.random.default_rng(seed)
+    v = rng.uniform(6.0, 20.0, n)
+    return v, pt.throw_distance(v, f_p=0.75, theta=8.0) + rng.normal(0.0, noise, n)
+
+
+KIND_UNIT = {"speed": "speed", "length": "length"}
+
+
+def fit_row_in(summary, collision, units):
+    """The core's summary in the cells' units, done here independently of the add-in."""
+    row = []
+    for key, value in summary.items():
+        if key in ("A", "se_A", "A_model"):  # v = A sqrt(s): speed per sqrt(length)
+            value = back(value * math.sqrt(si(1.0, units, "length")), units, "speed")
+        elif key in ("B", "se_B", "B_model", "mean_model", "sd_model", "mean_index",
+                     "sd_index"):
+            value = back(value, units, "length")
+        elif key in ("mean_reconstruction", "sd_reconstruction"):
+            value = back(value, units, "speed")
+        row.append(bool(value) if key.endswith(("_at_bound", "_physical")) else value)
+    return row
+
+
+@pytest.mark.parametrize("units", UNITS)
+@pytest.mark.parametrize("collision", ["wrap", "forward"])
+def test_throw_fit_is_the_core_summary(units, collision):
+    """THROW_FIT's row is fit_test_data(...).summary() (Tables 2 and 3: Eqs 22, 13, 23, 24)
+    in the order of THROW_FIT_HEADER, converted to units; 1e-12 (same SI data in)."""
+    v, s = wrap_data()
+    speeds = [back(x, units, "speed") for x in v]
+    throws = [back(x, units, "length") for x in s]
+    got = udfs.THROW_FIT(column(speeds), column(throws), collision, units)
+    fit = pt.fit_test_data(si(np.array(speeds), units, "speed"),
+                           si(np.array(throws), units, "length"), collision=collision)
+    summary = fit.summary()
+    assert len(got) == 1 and len(got[0]) == len(summary) == 23
+    header = udfs.THROW_FIT_HEADER(collision, units)[0]
+    assert [label.split(" [")[0] for label in header] == list(summary)
+    for key, g, w in zip(summary, got[0], fit_row_in(summary, collision, units), strict=True):
+        if isinstance(w, bool):
+            assert g is w, key
+        else:
+            assert close(g, w), (key, g, w)
+
+
+def test_throw_fit_recovers_the_model_from_noise_free_data():
+    """Data made with f_p = 0.75, theta = 8 deg (Eqs 1-10) are fitted back (Eq 22, 1e-6:
+    the least-squares tolerance) with residual sd ~ 0."""
+    v, s = wrap_data(noise=0.0)
+    row = dict(zip(udfs.THROW_FIT_HEADER()[0], udfs.THROW_FIT(column(v), column(s))[0],
+                   strict=True))
+    assert math.isclose(row["f_p"], 0.75, rel_tol=1e-6)
+    assert math.isclose(row["theta [deg]"], 8.0, rel_tol=1e-6)
+    assert row["sd_model [m]"] < 1e-6 and row["n"] == 12.0 and row["f_p_at_bound"] is False
+
+
+def test_throw_fit_drops_blank_rows_and_counts_the_rest():
+    """Pasted data with blank rows (both cells blank) fit as if the rows were not there;
+    n says how many pairs were used."""
+    v, s = wrap_data()
+    speeds = column(v[:4].tolist() + [None] + v[4:].tolist() + [""])
+    throws = column(s[:4].tolist() + [None] + s[4:].tolist() + [None])
+    assert udfs.THROW_FIT(speeds, throws) == udfs.THROW_FIT(column(v), column(s))
+    assert udfs.THROW_FIT(speeds, throws)[0][0] == 12.0
+    row_data = udfs.THROW_FIT([v.tolist()], [s.tolist()])  # rows instead of columns
+    assert row_data == udfs.THROW_FIT(column(v), column(s))
+
+
+def test_throw_fit_missing_standard_errors_are_na_with_the_reason():
+    """Two tests, two fitted parameters (A, B of Eq 23): no degrees of freedom, so no
+    standard errors: #N/A with the reason, the other figures computed."""
+    v, s = wrap_data(n=2)
+    row = udfs.THROW_FIT(column(v), column(s))[0]
+    header = [label.split(" [")[0] for label in udfs.THROW_FIT_HEADER()[0]]
+    cells = dict(zip(header, row, strict=True))
+    assert error_of(cells["se_A"]) == "#N/A" and "no degrees of freedom" in cells["se_A"].reason
+    assert cells["A"] == pt.fit_test_data(v, s).reconstruction.A
+    reasons = udfs.PEDTHROW_REASON("THROW_FIT", column(v), column(s))[0]
+    assert [r != "" for r in reasons] == [isinstance(x, ExcelError) for x in row]
+    assert reasons[header.index("se_A")] == cells["se_A"].reason
+
+
+def test_throw_fit_notes_are_the_cores():
+    """THROW_FIT_NOTES: the fit's notes (Eq 22: a bound, the f_p-theta trough; Eq 23/24),
+    one per cell of a column, each at most 255 characters (xlwings issue #456)."""
+    v, s = wrap_data()
+    fit = pt.fit_test_data(v, s)
+    notes = udfs.THROW_FIT_NOTES(column(v), column(s))
+    assert len(notes) == len(fit.model.notes) + len(fit.reconstruction.notes) >= 2
+    assert any("trough" in row[0] for row in notes) and all(len(r[0]) <= 255 for r in notes)
+    assert notes[0][0] == "Eq 22: " + fit.model.notes[0]
+    v, s = wrap_data(noise=0.0, n=6)
+    assert all(isinstance(row[0], str) for row in udfs.THROW_FIT_NOTES(column(v), column(s)))
+
+
+@pytest.mark.parametrize("speeds, throws, kwargs, code, words", [
+    ([[10.0]], [[12.0]], {}, "#NUM!", "fewer data points (1) than fitted parameters (2"),
+    ([[10.0], ["x"]], [[12.0], [14.0]], {}, "#VALUE!", "text 'x' where a number belongs "
+                                                        "(cell 2 of speeds)"),
+    ([[10.0], [12.0]], [[12.0], [True]], {}, "#VALUE!", "TRUE/FALSE"),
+    ([[10.0], [math.nan], [14.0]], [[12.0], [13.0], [14.0]], {}, "#NUM!",
+     "speeds cell 2 is not a finite number"),
+    ([[10.0], [None], [14.0]], [[12.0], [13.0], [14.0]], {}, "#VALUE!",
+     "cell 2: speeds is blank but its pair is not"),
+    ([[10.0], [12.0]], [[12.0], [13.0], [14.0]], {}, "#VALUE!", "ranges of the same size"),
+    ([[None], [""]], [[None], [None]], {}, "#VALUE!", "no test data"),
+    ([[10.0], ["#N/A"]], [[12.0], [13.0]], {}, "#N/A", "the input cell holds #N/A"),
+    ([[None], [-10.0], [12.0]], [[None], [12.0], [13.0]], {}, "#NUM!",
+     "speeds cell 2 must be >= 0"),
+    (None, [[12.0]], {}, "#VALUE!", "speeds: the range is blank"),
+    ([[10.0], [12.0], [14.0]], [[12.0], [13.0], [18.0]], {"theta": 4.0}, "#NUM!",
+     "theta is fitted"),
+    ([[10.0], [12.0], [14.0]], [[12.0], [13.0], [18.0]], {"h": [[1.0], [0.9]]}, "#VALUE!",
+     "h: one cell, not a range"),
+    ([[10.0], [12.0], [14.0]], [[12.0], [13.0], [18.0]], {"f_p_min": 0.8, "f_p_max": 0.7},
+     "#NUM!", "f_p_min must be below f_p_max"),
+    ([[10.0], [12.0], [14.0]], [[12.0], [13.0], [18.0]], {"f_p_min": 0.0}, "#NUM!",
+     "bounds of f_p must lie inside its domain"),
+    ([[10.0], [12.0], [14.0]], [[12.0], [13.0], [18.0]], {"collision": "roof"}, "#VALUE!",
+     "collision must be one of"),
+])
+def test_throw_fit_bad_data_is_one_clear_error(speeds, throws, kwargs, code, words):
+    """A fit uses all the data: a bad cell makes the whole result its error, with the
+    cell's place in the range in the reason (and in PEDTHROW_REASON)."""
+    result = udfs.THROW_FIT(speeds, throws, **kwargs)
+    assert error_of(result) == code and words in result.reason
+    args = {"speeds": speeds, "throws": throws, **kwargs}
+    names = inspect.signature(udfs.THROW_FIT).parameters
+    assert udfs.PEDTHROW_REASON("THROW_FIT", *[args.get(p) for p in names]) == result.reason
+    assert udfs.THROW_FIT_NOTES(speeds, throws, **kwargs) == result
+
+
+def test_throw_fit_parameters_and_bounds_reach_the_core():
+    """Fixed parameters in the call's units and the f_p bounds go to fit_test_data."""
+    v, s = wrap_data()
+    got = udfs.THROW_FIT(column(back(v, "mph", "speed").tolist()),
+                         column(back(s, "mph", "length").tolist()), "wrap", "mph", None,
+                         back(0.9, "mph", "length"), 1.1, None, None, None,
+                         back(70.0, "mph", "mass"), 0.6, 0.9)
+    want = pt.fit_test_data(si(back(v, "mph", "speed"), "mph", "speed"),
+                            si(back(s, "mph", "length"), "mph", "length"),
+                            h=si(back(0.9, "mph", "length"), "mph", "length"), alpha=1.1,
+                            m_p=si(back(70.0, "mph", "mass"), "mph", "mass"),
+                            bounds={"f_p": (0.6, 0.9)})
+    assert close(got[0][1], want.model.value("f_p"))
+    assert close(got[0][4], want.model.value("theta"))
+    assert udfs.THROW_FIT_HEADER("wrap", "km/h")[0][7] == "A_model [km/h/sqrt(m)]"

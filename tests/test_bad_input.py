@@ -11,6 +11,7 @@ BAD = [
     ("v_c0", dict(v_c0=-1.0), "v_c0 must be a finite speed >= 0"),
     ("v_c0", dict(v_c0=math.nan), "v_c0 must be"),
     ("v_c0", dict(v_c0=math.inf), "v_c0 must be"),
+    ("v_c0", dict(v_c0=1e200), "v_c0 must be a finite speed >= 0 and <= 150 m/s"),
     ("h", dict(h=-0.1), "h must be a finite height >= 0"),
     ("h", dict(h=math.inf), "h must be"),
     ("f_p", dict(f_p=0.0), "f_p must be a finite drag factor > 0"),
@@ -96,4 +97,20 @@ def test_report_on_components_keeps_valid_elements():
     rep = pt.throw_components(np.array([10.0, -1.0]), errors="report")
     comps, reason = rep
     assert np.isfinite(comps.s_p[0]) and np.isnan(comps.s_p[1])
-    assert list(reason) == ["", "v_c0 must be a finite speed >= 0 m/s"]
+    assert list(reason) == ["", "v_c0 must be a finite speed >= 0 and <= 150 m/s"]
+
+
+def test_absurd_throw_is_refused_not_nan():
+    # Far beyond the model's speeds the arithmetic would overflow: an error, never NaN.
+    for s in (1e6, 1e200):
+        with pytest.raises(ValueError, match="s_p must be at most the model's throw at 150"):
+            pt.vehicle_speed(s)
+    rep = pt.vehicle_speed(np.array([20.0, 1e200]), errors="report")
+    assert np.isfinite(rep.value[0]) and np.isnan(rep.value[1])
+    assert "at most the model's throw" in rep.reason[1]
+    with pytest.raises(ValueError, match="v_p0 must be a finite speed"):
+        pt.hill_fp(1e300, 4.0)
+
+
+def test_stuck_is_a_bool():
+    assert pt.throw_components(15.0).as_dict()["stuck"] is False

@@ -460,9 +460,9 @@ def test_any_input_answers_or_exits_2_with_one_line(capsys, command, value, opti
                                   ["feq", "1e200", "1"], ["hill-fp", "1e200", "1"],
                                   ["table", "--to", "1e200", "--step", "1e199"]])
 def test_overflow_is_an_error_not_a_null_answer(capsys, args):
-    # throw_distance(1e200) is NaN in the core (no ValueError): the CLI must not print
+    # Absurd speeds: the core refuses them (speeds above 150 m/s); the CLI must not print
     # "n/a" / null as the answer with exit 0, nor numpy's warnings on stderr.
     status = cli.main([*args, "--json"])
     out, err = capsys.readouterr()
     assert status == 2 and out == ""
-    assert err.count("\n") == 1 and "no finite" in err
+    assert err.count("\n") == 1 and "<= 150 m/s" in err

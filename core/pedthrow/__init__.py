@@ -23,23 +23,6 @@ Modules, one per part of the paper:
 """
 
 from ._validation import Report
-from .fitting import (
-    DEFAULT_FIT_BOUNDS,
-    DEFAULT_FITTED,
-    PHYSICAL_DRAG_FACTOR,
-    DragFactorCheck,
-    FeqFit,
-    ReconstructionFit,
-    ResidualStatistics,
-    TestDataFit,
-    ThrowFit,
-    fit_feq,
-    fit_reconstruction,
-    fit_test_data,
-    fit_throw_model,
-    implied_drag_factor,
-    residual_statistics,
-)
 from .friction import hill_drag, hill_fp, slide_distance
 from .index import (
     INDEX_COEFFICIENTS,
@@ -66,22 +49,55 @@ from .reconstruction import (
     vehicle_speed,
 )
 from .throw import ThrowComponents, minimum_throw, throw_components, throw_distance
-from .uncertainty import (
-    FIG6_SPREADS,
-    SPREAD_PRESETS,
-    Normal,
-    Sensitivity,
-    SensitivityRow,
-    SpeedRange,
-    TruncatedNormal,
-    Uniform,
-    parse_distribution,
-    sensitivity,
-    speed_range,
-)
 from .units import convert, from_si, to_si
 from .vehicle import VehicleMotion, rest_separation, vehicle_motion
 from .xl_models import BILINEAR_WRAP, BilinearXL
+
+# fitting and uncertainty need scipy; import them on first use so that `import pedthrow`
+# (and the calculator's start-up) stays light.
+_LAZY = {
+    "DEFAULT_FIT_BOUNDS": "fitting",
+    "DEFAULT_FITTED": "fitting",
+    "PHYSICAL_DRAG_FACTOR": "fitting",
+    "DragFactorCheck": "fitting",
+    "FeqFit": "fitting",
+    "ReconstructionFit": "fitting",
+    "ResidualStatistics": "fitting",
+    "TestDataFit": "fitting",
+    "ThrowFit": "fitting",
+    "fit_feq": "fitting",
+    "fit_reconstruction": "fitting",
+    "fit_test_data": "fitting",
+    "fit_throw_model": "fitting",
+    "implied_drag_factor": "fitting",
+    "residual_statistics": "fitting",
+    "FIG6_SPREADS": "uncertainty",
+    "SPREAD_PRESETS": "uncertainty",
+    "Normal": "uncertainty",
+    "Sensitivity": "uncertainty",
+    "SensitivityRow": "uncertainty",
+    "SpeedRange": "uncertainty",
+    "TruncatedNormal": "uncertainty",
+    "Uniform": "uncertainty",
+    "parse_distribution": "uncertainty",
+    "sensitivity": "uncertainty",
+    "speed_range": "uncertainty",
+}
+
+
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pedthrow' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
 
 __version__ = "0.1.0"
 

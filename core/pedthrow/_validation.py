@@ -139,6 +139,19 @@ def finite_nonneg(x: np.ndarray) -> np.ndarray:
     return np.isfinite(x) & (x >= 0)
 
 
+def speed_range_ok(x: np.ndarray) -> np.ndarray:
+    """0 <= x <= V_MAX (150 m/s), finite."""
+    return np.isfinite(x) & (x >= 0) & (x <= 150.0)
+
+
+def speed_positive_ok(x: np.ndarray) -> np.ndarray:
+    """0 < x <= V_MAX (150 m/s), finite."""
+    return np.isfinite(x) & (x > 0) & (x <= 150.0)
+
+
+SPEED_VALID = "a finite speed >= 0 and <= 150 m/s"
+
+
 def finite_pos(x: np.ndarray) -> np.ndarray:
     return np.isfinite(x) & (x > 0)
 
@@ -148,9 +161,9 @@ def open_angle(x: np.ndarray) -> np.ndarray:
 
 
 def scalar_or_array(x: np.ndarray) -> Any:
-    """Return a Python float for 0-d results, the array otherwise."""
+    """Return a Python float (bool for a mask) for 0-d results, the array otherwise."""
     if isinstance(x, np.ndarray) and x.ndim == 0:
-        return float(x)
+        return bool(x) if x.dtype == bool else float(x)
     return x
 
 

@@ -22,7 +22,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import Checks, finish_elementwise, finite_nonneg, finite_pos, open_angle
+from ._validation import (
+    SPEED_VALID,
+    Checks,
+    finish_elementwise,
+    finite_nonneg,
+    finite_pos,
+    open_angle,
+    speed_range_ok,
+)
 from .parameters import G
 
 __all__ = ["hill_drag", "hill_fp", "slide_distance"]
@@ -37,7 +45,7 @@ def hill_drag(v_p0, s, *, g=G, errors="raise"):
     0.8155
     """
     checks = Checks(errors)
-    checks.require("v_p0", v_p0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_p0", v_p0, speed_range_ok, SPEED_VALID)
     checks.require("s", s, finite_pos, "a finite slide distance > 0 m")
     checks.require("g", g, finite_pos, "a finite acceleration > 0 m/s^2")
     with np.errstate(all="ignore"):
@@ -56,7 +64,7 @@ def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
     0.6424
     """
     checks = Checks(errors)
-    checks.require("v_p0", v_p0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_p0", v_p0, speed_range_ok, SPEED_VALID)
     checks.require("s", s, finite_pos, "a finite slide distance > 0 m")
     checks.require("h", h, finite_nonneg, "a finite height >= 0 m")
     checks.require("g", g, finite_pos, "a finite acceleration > 0 m/s^2")
@@ -77,7 +85,7 @@ def slide_distance(v_p0, *, f_p, theta=0.0, h=0.1, g=G, errors="raise"):
     4.0
     """
     checks = Checks(errors)
-    checks.require("v_p0", v_p0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_p0", v_p0, speed_range_ok, SPEED_VALID)
     checks.require("f_p", f_p, finite_pos, "a finite drag factor > 0")
     checks.require("theta", theta, open_angle, "finite with -90 < theta < 90 deg")
     checks.require("h", h, finite_nonneg, "a finite height >= 0 m")

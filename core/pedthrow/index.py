@@ -34,7 +34,15 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ._validation import Checks, finish_elementwise, finite_nonneg, finite_pos, open_angle
+from ._validation import (
+    SPEED_VALID,
+    Checks,
+    finish_elementwise,
+    finite_nonneg,
+    finite_pos,
+    open_angle,
+    speed_range_ok,
+)
 from .parameters import G
 
 __all__ = [
@@ -77,7 +85,7 @@ def feq(v_c0, s_p, *, g=G, errors="raise"):
     0.524
     """
     checks = Checks(errors)
-    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_c0", v_c0, speed_range_ok, SPEED_VALID)
     checks.require("s_p", s_p, finite_pos, "a finite throw distance > 0 m")
     checks.require("g", g, finite_pos, "a finite acceleration > 0 m/s^2")
     v, s = np.asarray(v_c0, float), np.asarray(s_p, float)
@@ -98,7 +106,7 @@ def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, 
     """
     c1, c2 = _coefficients(coefficients, c1, c2)
     checks = Checks(errors)
-    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_c0", v_c0, speed_range_ok, SPEED_VALID)
     checks.require("c1", c1, finite_pos, "finite and > 0 s^2/m")
     checks.require("c2", c2, finite_nonneg, "finite and >= 0 m/s")
     value = np.asarray(c1, float) * (np.asarray(v_c0, float) + np.asarray(c2, float)) ** 2

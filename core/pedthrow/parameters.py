@@ -35,6 +35,7 @@ from .xl_models import BILINEAR_WRAP, BilinearXL
 
 __all__ = [
     "G",
+    "V_MAX",
     "COLLISION_TYPES",
     "TABLE_1",
     "PRESETS",
@@ -47,6 +48,11 @@ G = 9.81
 """Acceleration of gravity used by the paper, [m/s^2]."""
 
 COLLISION_TYPES = ("wrap", "forward")
+
+V_MAX = 150.0
+"""Largest speed the core accepts, [m/s] (540 km/h). The paper compared the model with data
+up to about 25 m/s; far beyond this the arithmetic itself overflows. A bound, so that an
+absurd input is an error rather than a NaN or an infinity that looks like a result."""
 
 TABLE_1 = MappingProxyType(
     {

@@ -33,8 +33,8 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _kernel
-from ._validation import Checks, finite, finite_nonneg, scalar_or_array
-from .parameters import resolve_parameters
+from ._validation import SPEED_VALID, Checks, finite, scalar_or_array, speed_range_ok
+from .parameters import V_MAX, resolve_parameters
 from .throw import (
     _HARMLESS,
     _safe_parameters,
@@ -102,7 +102,7 @@ def reconstruction_coefficients(
                 "x_L is the speed-dependent model of Fig 3, so B = x_L + f_p h is not a "
                 "constant: give v_c0 (m/s) to evaluate x_L(v_c0), or a constant x_L (m)"
             )
-        checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+        checks.require("v_c0", v_c0, speed_range_ok, SPEED_VALID)
     shape = np.broadcast_shapes(
         *(np.shape(v) for v in p.values() if not isinstance(v, BilinearXL)),
         np.shape(v_c0) if v_c0 is not None else (),
@@ -265,6 +265,21 @@ def vehicle_speed(
             S,
         )
         S = np.where(short, s_min, S)
+    xp = _kernel.SCALAR if scalar else _kernel.NUMPY
+    s_max = np.broadcast_to(
+        _kernel.evaluate(V_MAX if scalar else np.full(_shape(0.0, q), V_MAX), consts, xp), shape
+    )
+    long = S > s_max
+    if mask is not None:
+        long &= ~mask
+    if long.any():
+        checks.fail_where(
+            long,
+            f"s_p must be at most the model's throw at {V_MAX:g} m/s for these parameters "
+            f"({float(s_max[long].flat[0]):.4g} m)",
+            S,
+        )
+        S = np.where(long, s_min, S)
 
     v = _solve(S, consts, scalar, s_min, shape)
     return _scalarize(checks.finish(v, shape))
@@ -396,8 +411,8 @@ def _solve_scalar(S: float, p: dict) -> float | None:
     s_min = _kernel.evaluate(0.0, c, xp)
     if abs(S - s_min) <= _ROUNDING * max(abs(s_min), 1.0):
         return 0.0
-    if S < s_min:
-        return None
+    if S < s_min or S > _kernel.evaluate(V_MAX, c, xp):
+        return None  # the array path says why
     v = _scalar_guess(S, p)
     x_L = p["x_L"]
     corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()

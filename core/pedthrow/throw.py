@@ -49,13 +49,15 @@ import numpy as np
 
 from . import _kernel
 from ._validation import (
+    SPEED_VALID,
     Checks,
     finite_nonneg,
     finite_pos,
     open_angle,
     scalar_or_array,
+    speed_range_ok,
 )
-from .parameters import resolve_parameters
+from .parameters import V_MAX, resolve_parameters
 from .xl_models import BilinearXL
 
 __all__ = ["throw_distance", "throw_components", "ThrowComponents", "minimum_throw"]
@@ -240,7 +242,7 @@ def _fast_scalar_throw(v: np.ndarray, p: dict) -> np.ndarray | None:
 def _prepare(v_c0, collision, errors, given):
     p = resolve_parameters(collision, **given)
     checks = Checks(errors)
-    checks.require("v_c0", v_c0, finite_nonneg, "a finite speed >= 0 m/s")
+    checks.require("v_c0", v_c0, speed_range_ok, SPEED_VALID)
     check_model_parameters(checks, p)
     return p, checks
 
@@ -348,7 +350,7 @@ def throw_distance(
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
     fast = _scalar_fast(v_c0, collision, errors, given)
-    if fast is not None and v_c0 >= 0:
+    if fast is not None and 0 <= v_c0 <= V_MAX:
         return _kernel.evaluate(float(v_c0), _kernel.constants(fast, _kernel.SCALAR),
                                 _kernel.SCALAR)
     p, checks = _prepare(v_c0, collision, errors, given)

@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._validation import Checks, finite_nonneg, finite_pos, scalar_or_array
+from ._validation import Checks, finite_nonneg, finite_pos, scalar_or_array, speed_positive_ok
 from .parameters import resolve_parameters
 from .throw import (
     _flight_and_slide,
@@ -81,7 +81,7 @@ def vehicle_motion(
     """
     p = resolve_parameters(collision, **params)
     checks = Checks(errors)
-    checks.require("v_c0", v_c0, finite_pos, "a finite speed > 0 m/s")
+    checks.require("v_c0", v_c0, speed_positive_ok, "a finite speed > 0 and <= 150 m/s")
     checks.require("s_1", s_1, finite_nonneg, "a finite distance >= 0 m")
     checks.require("a_2", a_2, finite_pos, "a finite deceleration > 0 g")
     if s_p is not None:
