@@ -18,7 +18,9 @@ from pedthrow.units import UNIT_SYSTEMS, from_si, to_si
 from pedthrow_xl.udfs import EXCEL_FUNCTIONS, PEDTHROW_REASON, ExcelError
 
 TEXTS = ["wrap", "forward", "WRAP", "m/s", "km/h", "mph", "happer", "evans-smith", "kmh",
-         "#N/A", "#DIV/0!", "abc", " ", "1.5", "wrap "]
+         "#N/A", "#DIV/0!", "abc", " ", "1.5", "wrap ", "fig6", "N(0.8, 0.2)", "N(18, 1)",
+         "TN(0.8, 0.2, 0.5, 1.1)", "U(0.7, 0.8)", "U(-1, 1)", "N(0.8, -1)", "TN(1, 1, 2, 0)",
+         "N(1e308, 1e308)", "U(0, inf)", "N(nan, 1)"]
 
 numbers = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
@@ -70,6 +72,7 @@ def check_result(result):
 
 
 FUZZED = {name: f for name, f in EXCEL_FUNCTIONS.items() if name != "PEDTHROW_REASON"}
+HEADERS = {"THROW_DETAILS_HEADER": {6}, "SPEED_RANGE_HEADER": {3}, "THROW_FIT_HEADER": {23}}
 
 
 @pytest.mark.parametrize("name", FUZZED)
@@ -85,10 +88,16 @@ def test_fuzz_never_raises_nor_returns_a_non_finite_number(name, data):
     if name == "PEDTHROW_VERSION":
         assert function() == pt.__version__
         return
-    if name == "THROW_DETAILS_HEADER":
+    if name in HEADERS:
         result = function(*args)
-        assert isinstance(result, ExcelError) or len(result[0]) == 6
+        assert isinstance(result, ExcelError) or (
+            len(result) == 1 and len(result[0]) in HEADERS[name]
+            and all(isinstance(label, str) for label in result[0]))
+        if isinstance(result, ExcelError):
+            assert result.reason
         return
+    if name == "SPEED_RANGE":  # Monte Carlo: the smallest sample count keeps the fuzz fast
+        args = (args + [None] * 13)[:12] + [1000.0] + args[13:]
     check_result(function(*args))
     reasons = PEDTHROW_REASON(name, *args)
     texts = [r for row in reasons for r in row] if isinstance(reasons, list) else [reasons]
@@ -163,3 +172,85 @@ def test_any_valid_parameters_give_the_core_numbers(speeds, collision, units, gi
         else:
             assert math.isclose(got, from_si(expected, system["speed"]), rel_tol=1e-12,
                                 abs_tol=1e-12)
+
+
+# -- SPEED_RANGE: spreads in any units give the core's range, to 1e-12 ------------------------
+SPREADS = {  # Excel argument -> (mean or midpoint range, relative spread, unit kind)
+    "theta": ((0.0, 20.0), None), "h": ((0.6, 1.4), "length"), "f_p": ((0.6, 0.9), None),
+    "m_p": ((40.0, 90.0), "mass"), "x_L": ((0.2, 1.5), "length"),
+}
+
+
+@st.composite
+def spread_of(draw, name):
+    (lo, hi), kind = SPREADS[name]
+    mid = draw(st.floats(min_value=lo, max_value=hi))
+    half = draw(st.floats(min_value=0.0, max_value=0.1)) * mid
+    form = draw(st.sampled_from(["number", "N", "TN", "U"]))
+    if form == "number":
+        return mid, mid
+    if form == "N":
+        dist = pt.Normal(mid, half / 3)
+    elif form == "TN":
+        dist = pt.TruncatedNormal(mid, half, mid - half, mid + half + 1e-9)
+    else:
+        dist = pt.Uniform(mid - half, mid + half)
+    return dist, dist
+
+
+@settings(max_examples=40, deadline=None)
+@given(data=st.data(), units=st.sampled_from(["m/s", "km/h", "mph"]),
+       seed=st.integers(min_value=0, max_value=2**40), throw=st.floats(10.0, 40.0))
+def test_any_valid_spreads_give_the_core_range(data, units, seed, throw):
+    """SPEED_RANGE with random spreads written as text in the call's units equals
+    pt.speed_range with them scaled to SI (dist.scaled), same seed (1e-12: same draws, the
+    only difference is the conversions' rounding, made here the same way)."""
+    system = UNIT_SYSTEMS[units]
+    names = data.draw(st.sets(st.sampled_from(sorted(SPREADS))))
+    excel_args, core_args = {}, {}
+    for name in names:
+        si_value, _ = data.draw(spread_of(name))
+        kind = SPREADS[name][1]
+        k = 1.0 if kind is None else to_si(1.0, system[kind])
+        if isinstance(si_value, float):
+            excel_value = si_value / k
+            core_args[name] = excel_value * k
+        else:
+            excel_value = str(si_value.scaled(1.0 / k))
+            core_args[name] = pt.parse_distribution(excel_value).scaled(k)
+        excel_args[name] = excel_value
+    throw_excel = from_si(throw, system["length"])
+    got = EXCEL_FUNCTIONS["SPEED_RANGE"](throw_excel, units=units, samples=1000.0,
+                                         seed=float(seed), **excel_args)
+    try:
+        want = pt.speed_range(to_si(throw_excel, system["length"]), n=1000, seed=seed,
+                              **core_args)
+    except ValueError as exc:
+        assert all(isinstance(c, ExcelError) and str(exc)[:20] in c.reason for c in got[0])
+        return
+    for g, w in zip(got[0], (want.low, want.median, want.high), strict=True):
+        assert math.isclose(g, from_si(w, system["speed"]), rel_tol=1e-12)
+
+
+# -- THROW_FIT: any plausible pasted data set gives a row or one clear error -----------------
+@settings(max_examples=60, deadline=None)
+@given(pairs=st.lists(st.tuples(st.one_of(st.none(), st.floats(0.0, 40.0)),
+                                st.one_of(st.none(), st.floats(0.0, 80.0))),
+                      min_size=1, max_size=10),
+       collision=st.sampled_from(["wrap", "forward"]),
+       units=st.sampled_from(["m/s", "km/h", "mph"]))
+def test_fuzz_throw_fit_on_numeric_data(pairs, collision, units):
+    """Degenerate data too (equal speeds, zero throws, blanks anywhere): never raises; a
+    row of 23 finite numbers, booleans and #N/A with reasons, or one error with a reason."""
+    speeds = [[a] for a, _ in pairs]
+    throws = [[b] for _, b in pairs]
+    for function in (EXCEL_FUNCTIONS["THROW_FIT"], EXCEL_FUNCTIONS["THROW_FIT_NOTES"]):
+        result = function(speeds, throws, collision, units)
+        if isinstance(result, ExcelError):
+            assert result.reason
+            continue
+        if function is EXCEL_FUNCTIONS["THROW_FIT"]:
+            check_result(result)
+            assert len(result) == 1 and len(result[0]) == 23
+        else:
+            assert all(len(row) == 1 and isinstance(row[0], str) for row in result)

@@ -430,6 +430,14 @@ class DataUdf:
                 k = next(i for i, e in enumerate(c.error) if e is not None)
                 e = c.error[k]
                 return DataResult(ExcelError(e, f"{e.reason} (cell {k + 1} of {p.name})"))
+        keep = ~empty.all(axis=0)
+        if not keep.any():
+            return DataResult(value_error(
+                f"no test data: {' and '.join(p.name for p in self.params[: self.data])} "
+                "are blank"))
+        for p, blank in zip(self.params, empty, strict=False):
+            if blank.all():
+                return DataResult(value_error(f"{p.name}: the range is blank (data required)"))
         half = np.flatnonzero(empty.any(axis=0) & ~empty.all(axis=0))
         if half.size:
             k = int(half[0])
@@ -437,11 +445,6 @@ class DataUdf:
             return DataResult(value_error(
                 f"cell {k + 1}: {' and '.join(blank)} is blank but its pair is not: give "
                 "both or neither (blank pairs are dropped)"))
-        keep = ~empty.all(axis=0)
-        if not keep.any():
-            return DataResult(value_error(
-                f"no test data: {' and '.join(p.name for p in self.params[: self.data])} "
-                "are blank"))
         single = [(p, c) for p, c in zip(self.params[self.data:], cells[self.data:],
                                          strict=True)]
         first_error = next((c.error for _, c in single if c.error is not None), None)
