@@ -185,17 +185,26 @@ SPREADS = {  # Excel argument -> (mean or midpoint range, relative spread, unit 
 def spread_of(draw, name):
     (lo, hi), kind = SPREADS[name]
     mid = draw(st.floats(min_value=lo, max_value=hi))
-    half = draw(st.floats(min_value=0.0, max_value=0.1)) * mid
+    half = draw(st.floats(min_value=1e-3, max_value=0.1)) * mid
     form = draw(st.sampled_from(["number", "N", "TN", "U"]))
     if form == "number":
         return mid, mid
     if form == "N":
         dist = pt.Normal(mid, half / 3)
     elif form == "TN":
-        dist = pt.TruncatedNormal(mid, half, mid - half, mid + half + 1e-9)
+        dist = pt.TruncatedNormal(mid, half, mid - half, mid + half)
     else:
         dist = pt.Uniform(mid - half, mid + half)
     return dist, dist
+
+
+def text_of(dist) -> str:
+    """The distribution as a user could type it, to full precision."""
+    if isinstance(dist, pt.Normal):
+        return f"N({dist.mean!r}, {dist.sd!r})"
+    if isinstance(dist, pt.TruncatedNormal):
+        return f"TN({dist.mean!r}, {dist.sd!r}, {dist.low!r}, {dist.high!r})"
+    return f"U({dist.low!r}, {dist.high!r})"
 
 
 @settings(max_examples=40, deadline=None)
@@ -216,7 +225,7 @@ def test_any_valid_spreads_give_the_core_range(data, units, seed, throw):
             excel_value = si_value / k
             core_args[name] = excel_value * k
         else:
-            excel_value = str(si_value.scaled(1.0 / k))
+            excel_value = text_of(si_value.scaled(1.0 / k))
             core_args[name] = pt.parse_distribution(excel_value).scaled(k)
         excel_args[name] = excel_value
     throw_excel = from_si(throw, system["length"])
