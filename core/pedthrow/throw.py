@@ -36,8 +36,9 @@ slides down the grade over ``(v'_pRx)^2 / [2 g (f_p cos(phi) - sin(phi))]``, cou
 negative. That case is outside the paper's discussion, but it keeps ``s_p`` continuous and
 non-decreasing in ``v_c0``.
 
-Domain: ``0 <= v_c0 <= V_MAX`` (150 m/s), ``|theta| < 90``, ``h >= 0``, ``f_p > 0``, ``mu >= 0``, ``alpha > 0``,
-masses ``> 0``, and ``f_p > tan|phi|`` (otherwise the body never comes to rest on the grade).
+Domain: ``0 <= v_c0 <= V_MAX`` (150 m/s), ``|theta| < 90``, ``h >= 0``, ``f_p > 0``,
+``mu >= 0``, ``alpha > 0``, masses ``> 0``, and ``f_p > tan|phi|`` (otherwise the body never
+comes to rest on the grade).
 The model was compared by the paper with data up to about 25 m/s.
 """
 
