@@ -15,6 +15,11 @@ Two figures per function, the minimum over repeats (the machine's noise only add
 The machine may be shared: figures are minima over repeats, and the core's own times
 vary most. Targets (issue 3): <= 50 us beyond the core per single-cell call, <= 20 ms per 10,000-row
 column. What Excel and the COM bridge add on Windows is not measured here.
+
+Issue 6: SPEED_RANGE (one Monte Carlo case per call) at several sample counts against
+``pt.speed_range`` itself, the sampling error behind the default sample count (the standard
+deviation of each percentile over 20 seeds, Fig 6 spreads, 18.78 m), and THROW_FIT on 30
+tests against ``pt.fit_test_data``.
 """
 
 from __future__ import annotations
@@ -100,6 +105,43 @@ def main():
         whole = best(lambda f=function, c=column, o=options: f(c, **o), 3)
         label = name + (f" units={options['units']}" if options else "")
         print(f"  {label:28s} {whole * 1e3:7.2f} ms {best(core, 3) * 1e3:7.2f} ms")
+
+    issue_6()
+
+
+def issue_6():
+    spreads = dict(pt.FIG6_SPREADS)
+    print("\nSPEED_RANGE, Fig 6 spreads, 18.78 m     whole UDF    core speed_range")
+    for n in (1_000, 10_000, udfs.DEFAULT_SAMPLES, 100_000, 1_000_000):
+        args = as_xlwings_passes([18.78] + [None] * 11 + [float(n), 1.0, "fig6"])
+        repeat = 3 if n >= 10**6 else 7
+        number = 1 if n >= 100_000 else 5
+        whole = best(lambda a=args: udfs.SPEED_RANGE(*a), number, repeat)
+        core = best(lambda n=n: pt.speed_range(18.78, **spreads, n=n, seed=1), number, repeat)
+        label = f"samples = {n:,}" + (" (default)" if n == udfs.DEFAULT_SAMPLES else "")
+        print(f"  {label:34s} {whole * 1e3:8.2f} ms {core * 1e3:8.2f} ms")
+    text = as_xlwings_passes(["N(18.78, 0.5)", "wrap", "N(4.21, 0.8)", "TN(1, 0.1, 0.8, 1.2)",
+                              "N(0.8, 0.2)", "U(0.95, 1.05)", "N(0, 1)", None,
+                              "N(1125, 150)", "N(65, 10)"])
+    whole = best(lambda: udfs.SPEED_RANGE(*text), 5)
+    print(f"  throw + 7 parameters as spread text, default samples {whole * 1e3:6.2f} ms")
+
+    print("\nsampling error (sd over 20 seeds, km/h)     low      median   high")
+    for n in (10_000, udfs.DEFAULT_SAMPLES, 100_000):
+        rows = np.array([udfs.SPEED_RANGE(18.78, preset="fig6", samples=float(n),
+                                          seed=float(seed), units="km/h")[0]
+                         for seed in range(20)])
+        sd = rows.std(axis=0, ddof=1)
+        print(f"  samples = {n:<9,}                  {sd[0]:8.3f} {sd[1]:8.3f} {sd[2]:8.3f}")
+
+    rng = np.random.default_rng(1)
+    v = rng.uniform(6.0, 20.0, 30)
+    s = pt.throw_distance(v, f_p=0.75, theta=8.0) + rng.normal(0.0, 1.0, 30)
+    speeds, throws = [[x] for x in v.tolist()], [[x] for x in s.tolist()]
+    whole = best(lambda: udfs.THROW_FIT(speeds, throws), 3, 5)
+    core = best(lambda: pt.fit_test_data(v, s), 3, 5)
+    print(f"\nTHROW_FIT, 30 tests (Eqs 22, 23, 13)   {whole * 1e3:8.2f} ms {core * 1e3:8.2f} ms "
+          "(core fit_test_data)")
 
 
 if __name__ == "__main__":
