@@ -248,15 +248,15 @@ MIN_THROW = excel_function(
 
 # -- issue 6: speed ranges (Monte Carlo) and fits to test data ------------------------------
 DEFAULT_SAMPLES = 50_000
-"""Samples of SPEED_RANGE when ``samples`` is blank: about 10-30 ms per recalculation on a
-2-core machine, the 5th percentile within about 0.1 km/h (1 sd over seeds) for the Fig 6
-spreads (README, measured with benchmarks/bench_addin.py)."""
+"""Samples of SPEED_RANGE when ``samples`` is blank: about 15-20 ms per call on a 2-core
+machine, with the 5th percentile within about 0.09 km/h (1 sd over seeds) for the Fig 6
+spreads at 18.78 m (README; measured with benchmarks/bench_addin.py)."""
 DEFAULT_SEED = 1
 """Seed of SPEED_RANGE when ``seed`` is blank: a fixed seed, so that a sheet shows the same
 range on every recalculation (the core's own default, a fresh seed, would change it)."""
 SAMPLE_LIMITS = (1_000, 1_000_000)
-"""Fewest samples (fewer make the 5th percentile a guess) and most (10^6 take about 0.5 s;
-more would stall Excel's recalculation) of SPEED_RANGE."""
+"""Fewest samples (fewer make the 5th percentile a guess) and most (10^6 take about 0.2 s
+here; more would stall Excel's recalculation and memory) of SPEED_RANGE."""
 _SEED_LIMIT = 2**53  # whole numbers a worksheet cell holds exactly
 
 _SPREAD_NOTE = ' A number, or a spread as text: "N(mean, sd)", "TN(mean, sd, low, high)", ' \
