@@ -242,9 +242,12 @@ def test_any_valid_spreads_give_the_core_range(data, units, seed, throw):
 
 
 # -- THROW_FIT: any plausible pasted data set gives a row or one clear error -----------------
+EXTREMES = st.sampled_from([0.0, 1e-300, 5e-324, 1e300, 150.0, 1e10])
+
+
 @settings(max_examples=60, deadline=None)
-@given(pairs=st.lists(st.tuples(st.one_of(st.none(), st.floats(0.0, 40.0)),
-                                st.one_of(st.none(), st.floats(0.0, 80.0))),
+@given(pairs=st.lists(st.tuples(st.one_of(st.none(), st.floats(0.0, 40.0), EXTREMES),
+                                st.one_of(st.none(), st.floats(0.0, 80.0), EXTREMES)),
                       min_size=1, max_size=10),
        collision=st.sampled_from(["wrap", "forward"]),
        units=st.sampled_from(["m/s", "km/h", "mph"]))

@@ -371,7 +371,11 @@ class CaseUdf(Udf):
 
     def _call_core(self, kwargs: dict, units: str):
         with np.errstate(all="ignore"):
-            value = self.core(**kwargs)
+            try:
+                value = self.core(**kwargs)
+            except ArithmeticError as exc:  # the core's float arithmetic on extreme input
+                raise ValueError(f"the input is beyond what floating point can compute "
+                                 f"({type(exc).__name__}: {exc})") from None
             system = UNIT_SYSTEMS[units]
             columns = [_from_si(np.asarray(column, dtype=float), kind, system)
                        for kind, column in zip(self.outputs, self.pick(value), strict=True)]
@@ -465,6 +469,10 @@ class DataUdf:
                 value = self.core(**kwargs)
         except ValueError as exc:
             return DataResult(num_error(self._explain(str(exc), units, np.flatnonzero(keep))))
+        except ArithmeticError as exc:  # the core's float arithmetic on extreme data
+            return DataResult(num_error(
+                f"the data are beyond what floating point can fit ({type(exc).__name__}: "
+                f"{exc}): check the units and the magnitudes of speeds and throws"))
         row, kinds = [], []
         for _label, number, kind, missing in self.columns(value, units):
             number = float(_from_si(np.asarray(number, dtype=float), kind, system))
