@@ -26,6 +26,17 @@ collision type's default)::
 (55.6, '#NUM!', '#VALUE!')
 >>> column[2][0].reason
 "throw: text 'n/a' where a number belongs"
+
+Issue 6: ``SPEED_RANGE`` (one Monte Carlo case per cell: the model's arguments as numbers or
+spread text, then ``units, samples, seed, preset, low_percentile, high_percentile``) and
+``THROW_FIT(speeds, throws, collision, units, ...)`` (one row of fitted figures for a whole
+data set, with ``THROW_FIT_HEADER`` and ``THROW_FIT_NOTES``):
+
+>>> [round(v, 1) for v in SPEED_RANGE(18.78, f_p="N(0.80, 0.20)", theta="N(4.21, 0.80)",
+...                                    units="km/h", samples=100_000, seed=1)[0]]  # Fig 6
+[46.6, 58.4, 66.9]
+>>> SPEED_RANGE(18.78, h="U(-0.1, 0.5)")[0][0].reason[:45]
+"h ~ U(-0.1, 0.5) reaches outside h's domain ("
 """
 
 from __future__ import annotations
@@ -44,8 +55,11 @@ from ._engine import UNIT_CHOICES, CaseUdf, DataUdf, Param, Udf, _fit, single_ou
 
 __all__ = [
     "CATEGORY",
+    "DEFAULT_SAMPLES",
+    "DEFAULT_SEED",
     "EXCEL_FUNCTIONS",
     "ExcelError",
+    "SAMPLE_LIMITS",
     "excel_function",
 ]
 
