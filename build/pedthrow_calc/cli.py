@@ -14,6 +14,16 @@ import sys
 import textwrap
 from pathlib import Path
 
+from .analysis import (
+    DEFAULT_SAMPLES,
+    DEFAULT_SEED,
+    FIT_NAMES,
+    SAMPLE_LIMITS,
+    SPREAD_NAMES,
+    compute_fit,
+    compute_range,
+    write_sample,
+)
 from .calc import (
     COMPONENT_ROWS,
     LENGTH_UNIT_NAMES,
@@ -54,6 +64,9 @@ examples:
   pedthrow feq 50 18.78 --units km/h            Eq 13 drag index
   pedthrow hill-fp 8 4                          Hill's sliding test, Eq 21
   pedthrow rest-gap 50 --units km/h             vehicle and pedestrian rest positions, Eq 11
+  pedthrow range 18.78 --preset fig6 --units km/h   speed range, Fig 6 spreads (Monte Carlo)
+  pedthrow range 18.78 --spread f_p=0.05 --spread throw=0.5 --sensitivity
+  pedthrow fit tests.csv --units km/h           Eqs 22-24 and 13 fitted to staged-test data
   pedthrow table --units km/h > table.csv       speed-throw table as CSV
   pedthrow workbooks out/                       write the template workbooks
   pedthrow window                               the desktop window
@@ -278,6 +291,93 @@ def build_parser() -> Parser:
     p.set_defaults(handler=_table)
 
     p = command(
+        "range",
+        "speed range for a throw (Monte Carlo over spreads of the parameters), sensitivity",
+        "Range of the impact speed for a measured throw when parameters (and the throw "
+        "itself) are uncertain: each of --samples draws is solved with the exact inverse of "
+        "Eqs 1-10 (pedthrow.speed_range) and the percentiles of the speeds are reported, "
+        "beside the deterministic speed at the central values. A spread is --spread "
+        "NAME=SPREAD, NAME one of " + ", ".join(SPREAD_NAMES) + ", SPREAD an sd (a normal "
+        "around the value: the option given, the preset, or THROW) or N(mean, sd), "
+        "TN(mean, sd, low, high), U(low, high), in the chosen units (lengths in the length "
+        "unit, angles in deg). A normal with at most 0.1 % of its mass outside the "
+        "parameter's domain is truncated to it (the redrawn draws are counted); more is an "
+        f"error. The seed is fixed (default {DEFAULT_SEED}): the same command gives the same "
+        "numbers.",
+        [
+            "pedthrow range 18.78 --preset fig6                  Fig 6: f_p ~ N(0.80, 0.20), "
+            "theta ~ N(4.21, 0.80)",
+            "pedthrow range 18.78 --units km/h --spread f_p=0.05 --spread theta=2",
+            'pedthrow range 18.78 --spread f_p="U(0.7, 0.8)" --spread throw=0.5 --sensitivity',
+            "pedthrow range 61.6 --units mph --spread h=0.2      h +- 0.2 ft around the preset",
+            "pedthrow range 18.78 --preset fig6 --samples 20000 --seed 7 --percentiles 2.5,50,97.5",
+            "pedthrow range 18.78 --preset fig6 --sample-out draws.csv --json",
+        ],
+    )
+    p.add_argument("throw", metavar="THROW", help="measured throw distance s_p, in the length "
+                   "unit (its spread: --spread throw=SD)")
+    p.add_argument("--spread", action="append", default=[], metavar="NAME=SPREAD",
+                   help="a parameter's spread, repeatable: NAME=SD (normal around its value) "
+                   "or NAME=N(mean, sd) | TN(mean, sd, low, high) | U(low, high), user units")
+    p.add_argument("--preset", choices=tuple(_spread_presets()), default=None,
+                   help="named spreads for the parameters given no value or spread: fig6 = "
+                   "the paper's Fig 6, f_p ~ N(0.80, 0.20), theta ~ N(4.21, 0.80) deg")
+    p.add_argument("--samples", default=None,
+                   help=f"number of Monte Carlo draws, {SAMPLE_LIMITS[0]:,} to "
+                   f"{SAMPLE_LIMITS[1]:,} (default {DEFAULT_SAMPLES:,})")
+    p.add_argument("--seed", default=None,
+                   help=f"seed of the draws, a whole number >= 0 (default {DEFAULT_SEED})")
+    p.add_argument("--percentiles", default="5,50,95",
+                   help="percentiles to report, comma-separated, in [0, 100] (default "
+                   "5,50,95; the lowest and highest are the range)")
+    p.add_argument("--sensitivity", action="store_true",
+                   help="also the one-at-a-time sensitivity: dv/dp, elasticity and the speed "
+                   "with each spread parameter at the lowest/highest percentile")
+    p.add_argument("--sample-out", metavar="FILE", default=None,
+                   help="write every draw (speed and the random parameters) to FILE as CSV")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_range)
+
+    p = command(
+        "fit",
+        "fit the model to staged-test data in a CSV file: Eqs 22, 23, 24 and 13",
+        "Fit the throw model to measured (speed, throw) pairs, as the paper did for Tables 2 "
+        "and 3: Eq 22, least squares in throw of the model (f_p and theta for wrap, f_p "
+        "and alpha for forward projection; f_p bounded to 0.7-0.8 as in the paper), with "
+        "standard errors and notes when a parameter sits at a bound; Eq 23, A and B of "
+        "Eq 17 by least squares in speed, with Eq 24's check of the drag factor B implies; "
+        "f_eq of Eq 13; and the residuals' mean and sd (model minus measured, Figs 5-6). "
+        "FILE is CSV with a header line naming a 'speed' and a 'throw' column (any order, "
+        "other columns ignored; 'speed [km/h]' with a unit is checked against --units), "
+        "values in the chosen units; blank and # lines are skipped; ';' or tab separators "
+        "(with decimal commas) are read too.",
+        [
+            "pedthrow fit tests.csv                               speed in m/s, throw in m",
+            "pedthrow fit tests.csv --units km/h --png fit.png    and the figure",
+            "pedthrow fit child.csv --collision forward --json",
+            "pedthrow fit tests.csv --bounds f_p=0.6:0.9 --B-bounds 0:inf",
+            "pedthrow fit tests.csv --fit f_p,theta,h --h 1.1     ignored: h is fitted",
+        ],
+    )
+    p.add_argument("file", metavar="FILE", help="CSV with the columns speed and throw")
+    p.add_argument("--fit", default=None, metavar="NAMES",
+                   help="parameters to fit, comma-separated, from " + ", ".join(FIT_NAMES)
+                   + " (default f_p,theta for wrap, f_p,alpha for forward)")
+    p.add_argument("--bounds", action="append", default=[], metavar="NAME=LOW:HIGH",
+                   help="bounds of a fitted parameter, repeatable, user units (default f_p "
+                   "0.7:0.8, theta -30:60, alpha 0.5:2)")
+    p.add_argument("--B-bounds", dest="B_bounds", default=None, metavar="LOW:HIGH",
+                   help="bounds of Eq 23's B in the length unit (default none; 0:inf as "
+                   "Table 3 seems to have)")
+    p.add_argument("--png", metavar="FILE", help="also write the data and fitted curves as PNG")
+    _units_options(p)
+    _model_options(p)
+    _json_option(p)
+    p.set_defaults(handler=_fit)
+
+    p = command(
         "workbooks",
         "write the template workbooks (Excel) into a directory",
         "Write the template workbooks into DIRECTORY (created if missing).",
@@ -310,11 +410,15 @@ def _given(args) -> dict:
     return {spec.name: getattr(args, spec.name) for spec in MODEL_PARAMETERS}
 
 
-def _parameter_lines(case_params: dict, given: dict, units: Units, collision: str) -> list:
-    lines = [f"Model parameters ({collision} preset; * = given)"]
+def _parameter_lines(case_params: dict, given: dict, units: Units, collision: str,
+                     spread=None) -> list:
+    spread = spread or {}
+    legend = "; ~ = spread, at its central value" if spread else ""
+    lines = [f"Model parameters ({collision} preset; * = given{legend})"]
     for spec in MODEL_PARAMETERS:
         value = case_params[spec.name]
         mark = "*" if given.get(spec.name) not in (None, "") else " "
+        mark = "~" if spec.name in spread else mark
         if isinstance(value, dict):
             text = (
                 f"{value['model']}: {fmt(value['x1'], units.length)} up to "
@@ -589,6 +693,181 @@ def _table(args) -> int:
     return 0
 
 
+def _spread_presets():
+    # The names only (pedthrow.SPREAD_PRESETS imports scipy): kept in step by a test.
+    return ("fig6",)
+
+
+def _spread_texts(items: list[str]) -> dict:
+    spreads = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if name == "s_p":
+            name = "throw"
+        if not sep or not text.strip():
+            raise InputError("--spread", f"must be NAME=SPREAD, e.g. f_p=0.05 or "
+                             f"theta=\"N(5.9, 1)\" (got {item!r})")
+        if name not in SPREAD_NAMES:
+            raise InputError("--spread", f"{name!r} is not a parameter with a spread: give one "
+                             f"of {', '.join(SPREAD_NAMES)} (got {item!r})")
+        if name in spreads:
+            raise InputError(f"--spread {name}", f"is given twice (got {item!r})")
+        spreads[name] = text
+    return spreads
+
+
+def _range(args) -> int:
+    units = _units_of(args)
+    given = _given(args)
+    case = compute_range(
+        args.throw, units=units, collision=args.collision, given=given,
+        bilinear=args.x_L_bilinear, spreads=_spread_texts(args.spread), preset=args.preset,
+        samples=args.samples, seed=args.seed, percentiles=args.percentiles,
+        with_sensitivity=args.sensitivity, sample=args.sample_out is not None,
+    )
+    if args.sample_out:
+        write_sample(args.sample_out, case)
+        case.sample_file = args.sample_out
+    if args.json:
+        _print_json(_json_safe(case.as_dict()))
+    else:
+        print(format_range(case, given))
+    return 0
+
+
+def format_range(case, given: dict) -> str:
+    u = case.units
+    r = case.result
+    d = case.as_dict()
+    lines = [
+        "Impact speed range from throw distance: Brach & Han, SAE 2001-01-0898",
+        f"{_collision_name(case.collision)}, throw distance s_p = {fmt(case.throw, u.length)}",
+        f"Monte Carlo: {r.n:,} draws, seed {r.seed} (the same seed gives the same numbers), "
+        "each solved with the exact inverse of Eqs 1-10",
+        "",
+        "Spreads (user units)",
+        *(f"  {name:<8} {text}" for name, text in case.spreads.items()),
+        "",
+        f"  {'percentile':<12} {'speed':>12}",
+    ]
+    low_q, high_q = min(r.percentiles), max(r.percentiles)
+    for q, v in zip(r.percentiles, r.speeds, strict=True):
+        tag = "low" if q == low_q and q < 50 else ("high" if q == high_q and q > 50 else "")
+        tag = "median" if q == 50 else tag
+        lines.append(f"  {q:>8g} %   {fmt(case.speed(v), u.speed):>12}   {tag}")
+    lines += [
+        f"  {'RANGE':<12} {fmt(d['low'], u.speed)} - {fmt(d['median'], u.speed)} - "
+        f"{fmt(d['high'], u.speed)}   (low - median - high)",
+        f"  {'mean, sd':<12} {fmt(d['mean'], u.speed)}, {fmt(d['sd'], u.speed)}",
+        f"  deterministic speed, every input at its central value: "
+        f"{fmt(d['deterministic_speed'], u.speed)}",
+        "  draws redrawn into a parameter's domain: "
+        + (", ".join(f"{k} {v}" for k, v in r.truncated.items()) or "none"),
+    ]
+    if case.sensitivity is not None:
+        lo, hi = case.sensitivity.levels
+        lines += [
+            "",
+            f"Sensitivity, one parameter at a time (the others at their values); low/high = "
+            f"the {lo:g}th/{hi:g}th percentile of its spread",
+            f"  {'param':<7} {'value':>12} {'dv/dp':>22} {'elasticity':>10} "
+            f"{'low - high':>20} {'speed at low - high':>26}",
+        ]
+        for row in case.sensitivity_rows():
+            unit = row["unit"]
+            per = f"{u.speed}/{unit}" if unit else u.speed
+            if math.isfinite(row["low"]):
+                span = f"{fmt(row['low'], unit)} - {fmt(row['high'], unit)}"
+                speeds = f"{fmt(row['speed_low'], u.speed)} - {fmt(row['speed_high'], u.speed)}"
+            else:
+                span, speeds = "fixed", ""
+            lines.append(
+                f"  {row['parameter']:<7} {fmt(row['value'], unit):>12} "
+                f"{row['derivative']:>13.4g} {per:<8} {row['elasticity']:>10.3f} "
+                f"{span:>20} {speeds:>26}"
+            )
+    if case.sample_file:
+        lines += ["", f"draws written to {case.sample_file}"]
+    lines += ["", *_parameter_lines(case.parameters, given, u, case.collision,
+                                    spread=case.spreads)]
+    if case.notes:
+        lines += ["", "Notes:", *(f"  - {n}" for n in case.notes)]
+    return "\n".join(lines)
+
+
+def _fit(args) -> int:
+    units = _units_of(args)
+    result = compute_fit(args.file, units=units, collision=args.collision, given=_given(args),
+                         bilinear=args.x_L_bilinear, fit=args.fit, bounds=args.bounds,
+                         B_bounds=args.B_bounds)
+    if args.png:
+        try:
+            from .figure import write_fit_figure
+        except ImportError as exc:
+            raise InputError(
+                "--png", f"the figure needs matplotlib, which is not installed ({exc}); "
+                "pip install 'pedthrow[plot]'"
+            ) from None
+        write_fit_figure(args.png, result, units)
+    public = {k: v for k, v in result.items() if not k.startswith("_")}
+    if args.json:
+        _print_json(_json_safe(public))
+    else:
+        print(format_fit(public, units))
+        if args.png:
+            print(f"\nfigure written to {args.png}")
+    return 0
+
+
+def _pm(value, se, unit=""):
+    text = fmt(value, unit) if unit else f"{value:.4g}"
+    se_text = "no se" if se is None or not math.isfinite(se) else (
+        f"± {fmt(se, unit)}" if unit else f"± {se:.2g}")
+    return f"{text} {se_text}"
+
+
+def format_fit(r: dict, units: Units) -> str:
+    L, S = units.length, units.speed
+    m, rec, idx = r["model"], r["reconstruction"], r["index"]
+    lines = [
+        "Throw model fitted to test data: Brach & Han, SAE 2001-01-0898, Eqs 22-24 and 13",
+        f"{_collision_name(r['collision'])}, {r['n']} tests from {r['file']} "
+        f"(speeds in {S}, throws in {L}); residuals are model minus measured",
+        "",
+        "Eq 22, least squares in throw of the model (Eqs 1-10)  [± standard error]",
+    ]
+    for p in m["parameters"]:
+        unit = p["unit"]
+        bound = "  AT BOUND" if p["at_bound"] else ""
+        lines.append(
+            f"  {p['name']:<7} {_pm(p['value'], p['standard_error'], unit):<28} bounds "
+            f"{fmt(p['bounds'][0], unit)} to {fmt(p['bounds'][1], unit)}{bound}"
+        )
+    lines += [
+        f"  A, B (Eqs 18, 16, x_L averaged over the data)  {m['A']:.4g} {S}/sqrt({L}), "
+        f"{fmt(m['B'], L)}",
+        f"  residuals: mean {fmt(m['residuals']['mean'], L)}, sd {fmt(m['residuals']['sd'], L)}",
+        "",
+        "Eq 23, least squares in speed of Eq 17, v = A sqrt(s_p - B)",
+        f"  A       {_pm(rec['A'], rec['se_A'])} {rec['A_unit']}",
+        f"  B       {_pm(rec['B'], rec['se_B'], L)}",
+        f"  Eq 24   f_p = (B - x_L)/h = {rec['eq24']['f_p']:.3g} "
+        + ("(physical)" if rec["eq24"]["physical"] else f"NOT PHYSICAL: {rec['eq24']['reason']}"),
+        f"  residuals: mean {fmt(rec['residuals']['mean'], S)}, "
+        f"sd {fmt(rec['residuals']['sd'], S)}",
+        "",
+        "Eq 13, f_eq by least squares of the throw deviations",
+        f"  f_eq    {_pm(idx['f_eq'], idx['se_f_eq'])}",
+        f"  residuals: mean {fmt(idx['residuals']['mean'], L)}, "
+        f"sd {fmt(idx['residuals']['sd'], L)}",
+    ]
+    notes = [*m["notes"], *rec["notes"]]
+    if notes:
+        lines += ["", "Notes:", *(f"  - {n}" for n in notes)]
+    return "\n".join(lines)
+
+
 def _workbooks(args) -> int:
     try:
         from pedthrow_workbooks import write_workbooks
@@ -639,8 +918,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
-        parser.error("a COMMAND is required: speed, throw, feq, hill-fp, rest-gap, table, "
-                     "workbooks or window")
+        parser.error("a COMMAND is required: speed, throw, range, fit, feq, hill-fp, "
+                     "rest-gap, table, workbooks or window")
     prog = f"{PROG} {args.command}"
     try:
         with quiet_numerics():

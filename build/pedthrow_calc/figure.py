@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 
 from .calc import VALIDATED_SPEED, model_inputs
 
-__all__ = ["write_case_figure"]
+__all__ = ["write_case_figure", "write_fit_figure"]
 
 
 def _parameter_text(case) -> str:
@@ -76,4 +76,54 @@ def write_case_figure(path, case, *, kind: str = "speed", given=None, bilinear=N
     fig.text(0.01, 0.01, _parameter_text(case) + f"\npedthrow {pt.__version__}, "
              "Brach & Han, SAE 2001-01-0898", fontsize=6.5, va="bottom", color="0.3")
     fig.subplots_adjust(bottom=0.17)
+    fig.savefig(path, format="png", metadata={"Software": f"pedthrow {pt.__version__}"})
+
+
+def write_fit_figure(path, result: dict, units) -> None:
+    """Write the test data and the three fitted curves of ``pedthrow fit`` to ``path`` (PNG):
+    the model fitted by Eq 22, Eq 17 with Eq 23's A and B, and Eq 13's index curve.
+
+    ``result`` is :func:`pedthrow_calc.analysis.compute_fit`'s dict (its ``"_fit"`` and
+    ``"_data"`` hold the core's fit and the SI data)."""
+    fit, data = result["_fit"], result["_data"]
+    u = units
+    v_data = np.asarray(data.speeds)
+    s_data = np.asarray(data.throws)
+    v_max = max(1.15 * float(v_data.max()), 1.0)
+    v = np.linspace(0.0, v_max, 301)
+    params = dict(fit.model.model_parameters)
+    collision = params.pop("collision")
+    s_model = pt.throw_distance(v, collision=collision, errors="nan", **params)
+    rec = fit.reconstruction
+    # Eq 17 solved for the throw: s_p = B + (v / A)^2
+    s_eq17 = rec.B + (v / rec.A) ** 2 if rec.A > 0 else np.full_like(v, np.nan)
+    s_index = v * v / (2.0 * float(params["g"]) * fit.index.f_eq)
+
+    fig = Figure(figsize=(8.0, 5.4), dpi=150)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    vu = u.from_si(v, "speed")
+    fitted = ", ".join(f"{p['name']} = {p['value']:.3g} {p['unit']}".rstrip()
+                       for p in result["model"]["parameters"])
+    ax.plot(vu, u.from_si(s_model, "length"), color="black", lw=2,
+            label=f"model fitted by Eq 22 ({fitted})")
+    r = result["reconstruction"]
+    ax.plot(vu, u.from_si(s_eq17, "length"), color="tab:blue", ls="--", lw=1.3,
+            label=f"Eq 17 with Eq 23's A = {r['A']:.3g} {r['A_unit']}, "
+                  f"B = {r['B']:.3g} {u.length}")
+    ax.plot(vu, u.from_si(s_index, "length"), color="grey", ls=":", lw=1.3,
+            label=f"Eq 13 index curve, f_eq = {fit.index.f_eq:.3g}")
+    ax.plot(u.from_si(v_data, "speed"), u.from_si(s_data, "length"), "o", color="tab:red",
+            ms=5, label=f"test data ({fit.model.n} points)")
+    ax.set_xlim(0.0, u.from_si(v_max, "speed"))
+    ax.set_ylim(0.0, None)
+    ax.set_xlabel(f"vehicle impact speed v_c0 [{u.speed}]")
+    ax.set_ylabel(f"throw distance s_p [{u.length}]")
+    title = {"wrap": "adult wrap collision", "forward": "child forward projection"}
+    ax.set_title(f"Throw model fitted to test data, {title[collision]}", fontsize=11)
+    ax.grid(True, color="0.85", lw=0.6)
+    ax.legend(loc="upper left", fontsize=8, frameon=False)
+    fig.text(0.01, 0.01, f"{data.path}; pedthrow {pt.__version__}, Brach & Han, "
+             "SAE 2001-01-0898, Eqs 13, 17, 22, 23", fontsize=6.5, va="bottom", color="0.3")
+    fig.subplots_adjust(bottom=0.14)
     fig.savefig(path, format="png", metadata={"Software": f"pedthrow {pt.__version__}"})
