@@ -262,7 +262,7 @@ MIN_THROW = excel_function(
 
 # -- issue 6: speed ranges (Monte Carlo) and fits to test data ------------------------------
 DEFAULT_SAMPLES = 50_000
-"""Samples of SPEED_RANGE when ``samples`` is blank: about 15-20 ms per call on a 2-core
+"""Samples of SPEED_RANGE when ``samples`` is blank: about 14-19 ms per call on a 2-core
 machine, with the 5th percentile within about 0.09 km/h (1 sd over seeds) for the Fig 6
 spreads at 18.78 m (README; measured with benchmarks/bench_addin.py)."""
 DEFAULT_SEED = 1
