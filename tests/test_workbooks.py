@@ -185,8 +185,38 @@ def expected_reconstruction(case: ReconstructionCase) -> Expected:
     val["curve_speed"] = list(speeds)
     val["curve_throw"] = [None if vx < 0 else s / L for vx, s in zip(curve.v_pRx, curve.s_p,
                                                                       strict=True)]
+    val["impact_speed_range"] = expected_speed_range(case)
+    for key in ("theta", "phi", "h", "f_p", "mu", "alpha", "x_L", "m_c", "m_p"):
+        # What the range passes to SPEED_RANGE: the spread, else the input; "" (a blank
+        # argument, the preset) where both are blank.
+        spread = dict(case.spreads).get(key)
+        val[f"range_{key}"] = [spread if spread is not None else getattr(case, key)]
+    e.native_na.add("impact_speed_range")  # a Monte Carlo range has no closed form
     val["model_version"] = pt.__version__
     return e
+
+
+def expected_speed_range(case: ReconstructionCase) -> list[float]:
+    """The core's Monte Carlo range for the case's spreads (text in the case's units),
+    the case's values elsewhere, with its samples, seed and percentiles."""
+    S, L, M = _factors(case.units)
+    scale = {"throw": L, "h": L, "x_L": L, "m_c": M, "m_p": M}
+    params = _si_params(case)
+    if case.spread_preset:
+        for name, spread in pt.SPREAD_PRESETS[case.spread_preset].items():
+            if params[name] is None and name not in dict(case.spreads):
+                params[name] = spread
+    s_p = case.throw * L
+    for key, text in case.spreads:
+        d = pt.parse_distribution(text)
+        d = d * scale.get(key, 1.0) if isinstance(d, float) else d.scaled(scale.get(key, 1.0))
+        if key == "throw":
+            s_p = d
+        else:
+            params[key] = d
+    r = pt.speed_range(s_p, collision=case.collision, n=case.samples, seed=case.seed,
+                       percentiles=(case.percentiles[0], 50.0, case.percentiles[1]), **params)
+    return [r.low / S, r.median / S, r.high / S]
 
 
 def expected_throw_table(units="km/h", first=10.0, step=5.0, overrides=None) -> Expected:
@@ -615,18 +645,33 @@ def formulas_values(generated):
             prefix = f"'[{gen.path.name}]".upper()
             for ref, ranges in solution.items():
                 ref_upper = ref.upper()
-                if not ref_upper.startswith(prefix) or ":" in ref or "!" not in ref:
+                if not ref_upper.startswith(prefix) or "!" not in ref:
                     continue
                 sheet_part, coord = ref.rsplit("!", 1)
                 sheet = sheet_part[len(prefix):].strip("'")
-                v = np.asarray(ranges.value).ravel()[0]
-                values[(sheet, coord)] = _plain(v)
+                values.update(_array_cells(sheet, coord, ranges))
             wb = openpyxl.load_workbook(gen.path)
             titles = {t.upper(): t for t in wb.sheetnames}
             out[key] = {(titles[s], c): v for (s, c), v in values.items() if s in titles}
         return out
     finally:
         _restore(registry, saved)
+
+
+def _array_cells(sheet, coord, ranges):
+    """{(sheet, cell): value} of one solution entry: a single cell, or the cells of an array
+    formula's block (SPEED_RANGE and THROW_FIT fill a row); other ranges (those formulas
+    read) are skipped, their cells have entries of their own."""
+    from openpyxl.utils.cell import get_column_letter, range_boundaries
+
+    if ":" not in coord:
+        return {(sheet, coord): _plain(np.asarray(ranges.value).ravel()[0])}
+    block = np.asarray(ranges.value)
+    min_col, min_row, max_col, max_row = range_boundaries(coord)
+    if block.shape != (max_row - min_row + 1, max_col - min_col + 1):
+        return {}
+    return {(sheet, f"{get_column_letter(min_col + j)}{min_row + i}"): _plain(block[i, j])
+            for i in range(block.shape[0]) for j in range(block.shape[1])}
 
 
 def _restore(registry, saved):

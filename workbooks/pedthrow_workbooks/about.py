@@ -60,6 +60,9 @@ CLOSED_FORM_NOTE = [
     "not hold;",
     "  - a body landing moving backwards (steep uphill at low speed): not in the closed "
     "forms.",
+    "  - a Monte Carlo speed range (SPEED_RANGE: thousands of exact inverses) and the fits "
+    "of Eqs 22-23 (THROW_FIT: iterative least squares) have no closed form at all: add-in "
+    "only;",
     "The add-in column (exact inverse of Eqs 1-10) covers all of these.",
 ]
 

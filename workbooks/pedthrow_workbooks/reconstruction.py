@@ -16,11 +16,13 @@ from openpyxl.chart.marker import Marker
 from openpyxl.chart.shapes import GraphicalProperties
 from openpyxl.chart.text import RichText
 from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties
+from openpyxl.worksheet.formula import ArrayFormula
 from openpyxl.worksheet.pagebreak import Break
 
 from . import native
 from ._book import (
     BOLD,
+    BOX,
     CONST_FILL,
     FMT_ANGLE,
     FMT_COEFF,
@@ -73,6 +75,13 @@ class ReconstructionCase:
     m_c: float | None = None
     m_p: float | None = None
     trial_speed: float | None = None
+    # Speed range (Monte Carlo, SPEED_RANGE): the spread of each parameter as text, in the
+    # units system's units; a parameter not listed is fixed at the case's value.
+    spreads: tuple[tuple[str, str], ...] = (("f_p", "U(0.7, 0.8)"),)
+    spread_preset: str | None = None
+    samples: int = 50_000
+    seed: int = 1
+    percentiles: tuple[float, float] = (5.0, 95.0)
 
 
 # Input rows: key, label, unit kind, number format, domain test (of the cell X), domain text.
@@ -396,6 +405,8 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     r += 1
     chart_anchor = f"A{r}"
     r += 20  # the chart's rows
+    range_section = r
+    r = _range_section(book, ws, r, case)
     print_end = r - 1
 
     # ---- constants and derived values -----------------------------------------------------
@@ -558,7 +569,153 @@ def build(book: Book, case: ReconstructionCase = ReconstructionCase()) -> None:
     protect(ws)
     print_setup(ws, f"A1:H{print_end}")
     ws.row_breaks.append(Break(id=trial_section - 1))
+    ws.row_breaks.append(Break(id=range_section - 1))
     ws.freeze_panes = "A5"
+
+
+# Speed range: the parameters in SPEED_RANGE's argument order after (throw, collision).
+_RANGE_ORDER = ("theta", "h", "f_p", "alpha", "phi", "x_L", "m_c", "m_p", "mu")
+_SPREAD_FORMS = ('"N(mean, sd)", "TN(mean, sd, low, high)" (normal bounded to [low, high]), '
+                 '"U(low, high)" or a number')
+_RANGE_NOTES = {
+    "spread": "Spread of this parameter for the Monte Carlo range, in the units of column D: "
+    + _SPREAD_FORMS + ". Blank: fixed at the case's value (the input above, or its preset). "
+    "A Normal with at most 0.1 % of its mass outside the parameter's domain is truncated to "
+    "it; more, or bounds outside it, is #NUM!: give TN(...).",
+    "throw": "Spread of the measured throw itself (measurement uncertainty), e.g. "
+    '"N(18.78, 0.3)" or "U(18.5, 19.1)". Blank: the measured throw above, exactly.',
+    "samples": "Number of Monte Carlo samples, 1,000 to 1,000,000. The sampling error of the "
+    "percentiles falls as 1/sqrt(samples): 50,000 gives the 5th/95th percentile to about "
+    "0.1 km/h for the paper's Fig 6 spreads.",
+    "seed": "Seed of the random draws, a whole number >= 0. Fixed, so the sheet shows the "
+    "same range on every recalculation; change it to see the sampling error.",
+    "preset": "'fig6': the paper's Monte Carlo setting of Fig 6 (Schneider's data), f_p ~ "
+    "N(0.80, 0.20) and θ ~ N(4.21, 0.80) deg, for whichever of f_p and θ has neither a "
+    "spread nor a value here. Blank: no preset.",
+    "low": "Percentile of the low speed, >= 0 and < 50 (default 5).",
+    "high": "Percentile of the high speed, > 50 and <= 100 (default 95).",
+}
+
+
+def _range_section(book: Book, ws, r: int, case: ReconstructionCase) -> int:
+    """The "Speed range (Monte Carlo)" block: spreads in, SPEED_RANGE's low/median/high
+    out (add-in only: no closed form). Returns the next free row."""
+    nm = book.name
+    spreads = dict(case.spreads)
+    unknown = set(spreads) - {"throw", *_RANGE_ORDER}
+    if unknown:
+        raise ValueError(f"spreads given for unknown parameters: {sorted(unknown)}")
+    section(ws, r, "Speed range (Monte Carlo, add-in only)")
+    ws[f"A{r + 1}"] = ("Each draw of the spread parameters is solved with the exact inverse "
+                       "of Eqs 1-10. There is no closed form for such a range: the built-in "
+                       "column shows #N/A on purpose.")
+    ws[f"A{r + 1}"].font = NOTE
+    header_row(ws, r + 2, ["Parameter", "Spread (text)", "Used in the range", "Unit", "", "Note"])
+    r += 3
+    labels = {key: label for key, label, *_ in _INPUTS}
+    units = {key: kind for key, _, kind, *_ in _INPUTS}
+    kinds_user = {"length": "=length_unit", "mass": "=mass_unit", "deg": "deg", "-": "-"}
+    used = {}
+    for key in ("throw", "theta", "phi", "h", "f_p", "mu", "alpha", "x_L", "m_c", "m_p"):
+        ws[f"A{r}"] = labels[key]
+        note = _RANGE_NOTES["throw" if key == "throw" else "spread"]
+        input_cell(ws, f"B{r}", spreads.get(key), note=note)
+        nm(f"input_spread_{key}", ws, f"B{r}")
+        cell = f"B{r}"
+        validate(ws, cell, kind="custom",
+                 formula1=f'OR(ISNUMBER({cell}),AND(ISTEXT({cell}),ISNUMBER(FIND("(",{cell})),'
+                 f'RIGHT(TRIM({cell}),1)=")"))',
+                 title=f"Spread of {key}",
+                 message="A number or a spread: N(mean, sd), TN(mean, sd, low, high), "
+                 "U(low, high).")
+        if key == "throw":
+            formula = f"IF(ISBLANK({cell}),input_throw,{cell})"
+        else:  # "" reaches the add-in as a blank argument: the preset (mu: equal to f_p)
+            formula = f'IF(ISBLANK({cell}),IF(ISBLANK(input_{key}),"",input_{key}),{cell})'
+        formula_cell(ws, f"C{r}", formula)
+        used[key] = nm(f"range_{key}", ws, f"C{r}")
+        ws[f"D{r}"] = kinds_user[units[key]]
+        if key == "throw":
+            ws[f"F{r}"] = "Blank: the measured throw"
+        elif key == "mu":
+            ws[f"F{r}"] = "Blank and no value: follows f_p draw by draw (Table 1: μ = f_p)"
+        else:
+            ws[f"F{r}"] = "Blank: the case's value; empty: the preset"
+        ws[f"F{r}"].font = NOTE
+        r += 1
+    settings = [
+        ("samples", "Monte Carlo samples", case.samples, "0", "-",
+         "AND(ISNUMBER(X),X=INT(X),X>=1000,X<=1000000)", "1,000 to 1,000,000, whole"),
+        ("seed", "Random seed", case.seed, "0", "-", "AND(ISNUMBER(X),X=INT(X),X>=0)",
+         "a whole number >= 0"),
+        ("low_percentile", "Low percentile", case.percentiles[0], "0.0", "%",
+         "AND(ISNUMBER(X),X>=0,X<50)", ">= 0 and < 50"),
+        ("high_percentile", "High percentile", case.percentiles[1], "0.0", "%",
+         "AND(ISNUMBER(X),X>50,X<=100)", "> 50 and <= 100"),
+    ]
+    notes = {"samples": "samples", "seed": "seed", "low_percentile": "low",
+             "high_percentile": "high"}
+    for key, label, value, fmt, unit, test, text in settings:
+        ws[f"A{r}"] = label
+        input_cell(ws, f"B{r}", value, fmt, note=_RANGE_NOTES[notes[key]])
+        nm(f"input_{key}", ws, f"B{r}")
+        validate(ws, f"B{r}", kind="custom", formula1=test.replace("X", f"B{r}"),
+                 title=label, message=f"{label}: {text}.")
+        ws[f"D{r}"] = unit
+        ws[f"F{r}"] = text
+        ws[f"F{r}"].font = NOTE
+        r += 1
+    ws[f"A{r}"] = "Spread preset"
+    input_cell(ws, f"B{r}", case.spread_preset, note=_RANGE_NOTES["preset"])
+    nm("input_spread_preset", ws, f"B{r}")
+    validate(ws, f"B{r}", kind="list", formula1='"' + ",".join(pt.SPREAD_PRESETS) + '"',
+             title="Spread preset", message="fig6 (the paper's Fig 6 spreads) or blank.")
+    ws[f"D{r}"] = "-"
+    ws[f"F{r}"] = ("Fig 6 preset: 'fig6' = f_p ~ N(0.80, 0.20), θ ~ N(4.21, 0.80) deg, for "
+                   "those two where blank")
+    ws[f"F{r}"].font = NOTE
+    r += 2
+
+    header_row(ws, r, ["Result", "", "", "", "Equation", "Note"])
+    for col, text in (("B", '="low "&input_low_percentile&" % ["&speed_unit&"]"'),
+                      ("C", '="median ["&speed_unit&"]"'),
+                      ("D", '="high "&input_high_percentile&" % ["&speed_unit&"]"')):
+        formula_cell(ws, f"{col}{r}", text)
+    r += 1
+    args = ",".join(["range_throw", "input_collision", *(used[k] for k in _RANGE_ORDER),
+                     "input_units", "input_samples", "input_seed", "input_spread_preset",
+                     "input_low_percentile", "input_high_percentile"])
+    ws[f"A{r}"] = "Impact speed range v_c0, add-in (UDF)"
+    ws[f"B{r}"] = ArrayFormula(f"B{r}:D{r}", f"=SPEED_RANGE({args})")
+    for col in "BCD":
+        ws[f"{col}{r}"].fill = UDF_FILL
+        ws[f"{col}{r}"].border = BOX
+        ws[f"{col}{r}"].number_format = FMT_SPEED
+    nm("impact_speed_range", ws, f"B{r}:D{r}")
+    ws[f"E{r}"] = "Eqs 1-10, each draw"
+    ws[f"F{r}"] = "Percentiles of the sampled speeds; #NUM!/#VALUE!: a spread is refused"
+    ws[f"F{r}"].font = NOTE
+    r += 1
+    ws[f"A{r}"] = "  ... built-in formulas"
+    for col in "BCD":
+        formula_cell(ws, f"{col}{r}", "NA()", NATIVE_FILL, FMT_SPEED)
+    nm("impact_speed_range_native", ws, f"B{r}:D{r}")
+    ws[f"E{r}"] = "none"
+    ws[f"F{r}"] = "No closed form for a Monte Carlo range: add-in only"
+    ws[f"F{r}"].font = NOTE
+    r += 1
+    for text in (
+        "Compare the median with the vehicle speed at the case's values (Results) and the range "
+        "with the one-parameter rows f_p = 0.70 / 0.80; quote the range with its spreads, "
+        "samples and seed.",
+        'Why a cell is an error: =PEDTHROW_REASON("SPEED_RANGE", the same arguments) (add-in), '
+        "e.g. a spread that leaves a parameter's domain (f_p > 0, h >= 0, ...) or a throw "
+        "below the shortest throw.",
+    ):
+        ws[f"A{r}"] = text
+        ws[f"A{r}"].font = NOTE
+        r += 1
+    return r + 1
 
 
 _STATUS = [
@@ -607,6 +764,9 @@ ABOUT_ROWS = [
      "Searle & Searle (1983), SAE 831622"),
     ("throw_at_speed", "Throw at the reconstructed speed (round trip)", "Eqs 1-10"),
     ("minimum_throw", "Shortest throw with a speed (v_c0 = 0)", "Eqs 1-10"),
+    ("impact_speed_range", "Monte Carlo range of the impact speed (low, median, high "
+     "percentile) for the spreads given", "Eqs 1-10 inverted exactly for each draw (add-in "
+     "only: no closed form)"),
     ("trial_*", "Forward model at a trial speed, every intermediate",
      "Eqs 2-3 (v_p0), 5 (t_R), 4 (R), 6-7 (v_pRx, v_pRy), 8-9 (v'_pRx), 10 (s), 1 (s_p)"),
 ]
