@@ -82,7 +82,7 @@ def _uncertainty():
     return uncertainty
 
 
-_SD_FORM = re.compile(r"^\s*(?:±|\+/?-)?\s*([^()]*)$")
+SD_FORM = re.compile(r"^\s*(?:±|\+/?-)?\s*([^()]*)$")
 
 
 def parse_spread(text: str, name: str, units: Units, center_si, *, value_given: bool,
@@ -99,7 +99,7 @@ def parse_spread(text: str, name: str, units: Units, center_si, *, value_given: 
     if text is None or not str(text).strip():
         return None
     text = str(text).strip()
-    sd_match = _SD_FORM.match(text)
+    sd_match = SD_FORM.match(text)
     if sd_match:
         try:
             sd = parse_number(sd_match.group(1), parameter, "nonneg", unit)

@@ -5,12 +5,21 @@ checks every field on its own (so that each invalid field is marked, not only th
 then asks :func:`pedthrow_calc.calc.compute_speed` for the case and says which fields a
 cross-field error (f_p against the grade, a throw shorter than the model's minimum) belongs
 to. The Tk window (:mod:`pedthrow_calc.gui`) only shows what this returns.
+
+Beside each field a small *spread* field (issue 6): an sd (a normal around the field's value
+or preset) or ``N(mean, sd)``, ``TN(mean, sd, low, high)``, ``U(low, high)`` in the field's
+unit, as ``pedthrow range --spread`` reads it (:mod:`pedthrow_calc.analysis`). They start with
+the standard deviations of the paper's Fig 6, f_p 0.20 and theta 0.80 deg, around the case's
+values; the window then shows the speed range (5th-50th-95th percentile) of
+:data:`WINDOW_SAMPLES` draws with the fixed seed :data:`WINDOW_SEED`, updated as the user
+types. A bad spread marks its own field and leaves the speed itself standing.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .analysis import DEFAULT_SEED, SD_FORM, compute_range, parse_spread
 from .calc import (
     MODEL_PARAMETERS,
     PARAMETER_BY_NAME,
@@ -25,11 +34,20 @@ from .calc import (
     quiet_numerics,
 )
 
-__all__ = ["CalculatorForm", "FormResult", "FIELDS", "format_value"]
+__all__ = ["CalculatorForm", "FormResult", "FIELDS", "FIG6_SDS", "WINDOW_SAMPLES",
+           "format_value"]
 
 # The window offers every model parameter but g (9.81 m/s^2 is not a reconstruction choice).
 WINDOW_PARAMETERS = tuple(p for p in MODEL_PARAMETERS if p.name != "g")
 FIELDS = ("throw",) + tuple(p.name for p in WINDOW_PARAMETERS)
+
+WINDOW_SAMPLES = 20_000
+"""Draws of the window's speed range: an update within about 30 ms here (README), and the
+5th/95th percentiles within about 0.2 % of the speed of a 10^6-draw run for the Fig 6 sds."""
+WINDOW_SEED = DEFAULT_SEED
+FIG6_SDS = {"f_p": "0.20", "theta": "0.80"}
+"""The spread fields' initial text: the standard deviations of the paper's Fig 6 (f_p ~
+N(0.80, 0.20), theta ~ N(4.21 deg, 0.80 deg)), here around the case's own values."""
 
 @dataclass
 class FormResult:
@@ -40,6 +58,10 @@ class FormResult:
     status: str = ""  # one line under the result: what is missing or wrong
     speed_text: str = ""  # the headline, e.g. "55.6 km/h"
     rows: list = field(default_factory=list)  # (label, value text, note)
+    spread_errors: dict = field(default_factory=dict)  # field name -> message, spread field
+    range_case: object = None  # pedthrow_calc.analysis.RangeCase
+    range_text: str = ""  # e.g. "46.9 - 55.6 - 63.9 km/h"
+    range_note: str = ""  # what the range is, or why there is none
 
     @property
     def ok(self) -> bool:
@@ -68,6 +90,7 @@ class CalculatorForm:
         self.units = Units.from_names(units)
         self.collision = collision
         self.texts = {name: "" for name in FIELDS}
+        self.spreads = {name: FIG6_SDS.get(name, "") for name in FIELDS}
 
     # -- labels -------------------------------------------------------------------------
     def unit_of(self, name: str) -> str:
@@ -97,6 +120,11 @@ class CalculatorForm:
             raise KeyError(f"no field {name!r}; fields: {', '.join(FIELDS)}")
         self.texts[name] = text
 
+    def set_spread(self, name: str, text: str) -> None:
+        if name not in self.spreads:
+            raise KeyError(f"no field {name!r}; fields: {', '.join(FIELDS)}")
+        self.spreads[name] = text
+
     def set_collision(self, collision: str) -> None:
         if collision not in ("wrap", "forward"):
             raise ValueError(f"collision must be 'wrap' or 'forward', got {collision!r}")
@@ -120,7 +148,27 @@ class CalculatorForm:
                 continue
             converted = new.from_si(self.units.to_si(value, kind), kind)
             self.texts[name] = f"{converted:.6g}"
+        for name, text in self.spreads.items():
+            kind = "length" if name == "throw" else PARAMETER_BY_NAME[name].kind
+            if text.strip() and kind in ("length", "mass"):
+                self.spreads[name] = self._converted_spread(name, text, new)
         self.units = new
+
+    def _converted_spread(self, name: str, text: str, new: Units) -> str:
+        """A spread's text in the new units (a text that does not parse stays as typed)."""
+        kind = "length" if name == "throw" else PARAMETER_BY_NAME[name].kind
+        sd_form = SD_FORM.match(text)
+        if sd_form:
+            try:
+                sd = parse_number(sd_form.group(1), name, "nonneg")
+            except InputError:
+                return text
+            return f"{new.from_si(self.units.to_si(sd, kind), kind):.6g}"
+        try:
+            dist = parse_spread(text, name, self.units, 1.0, value_given=False)  # SI
+        except InputError:
+            return text
+        return str(dist.scaled(1.0 / new.to_si(1.0, kind)))
 
     # -- evaluation ---------------------------------------------------------------------
     def evaluate(self) -> FormResult:
@@ -179,7 +227,39 @@ class CalculatorForm:
         rows.append(("x_L", format_value(comps["x_L"], u.length), ""))
         result.rows = rows
         result.status = "; ".join(case.notes)
+        self._evaluate_range(result, given)
         return result
+
+    def _evaluate_range(self, result: FormResult, given: dict) -> None:
+        """The speed range with the spread fields (module notes); errors go to the field."""
+        spreads = {name: text for name, text in self.spreads.items() if text.strip()}
+        if not spreads:
+            result.range_note = ("type a spread (an sd, or N(mean, sd), U(low, high)) beside "
+                                 "a field for a speed range")
+            return
+        try:
+            with quiet_numerics():
+                rc = compute_range(self.texts["throw"], units=self.units,
+                                   collision=self.collision, given=given, spreads=spreads,
+                                   samples=WINDOW_SAMPLES, seed=WINDOW_SEED,
+                                   percentiles="5,50,95")
+        except InputError as exc:
+            names = [n for n in FIELDS if exc.parameter == f"--spread {n}"]
+            for name in names or list(spreads):
+                result.spread_errors[name] = exc.message
+            result.range_note = f"no range: {exc.message}"
+            return
+        except ValueError as exc:
+            result.range_note = f"no range: {exc}"
+            return
+        u = self.units
+        r = rc.result
+        result.range_case = rc
+        result.range_text = " - ".join(
+            format_value(rc.speed(v), u.speed) for v in (r.low, r.median, r.high))
+        spread_text = ", ".join(f"{name} {text}" for name, text in rc.spreads.items())
+        result.range_note = (f"5th - 50th - 95th percentile; {spread_text}; "
+                             f"{r.n:,} draws, seed {r.seed}")
 
     def save_figure(self, path) -> str:
         """Write the throw-speed figure of the current case to ``path`` (PNG); returns a

@@ -4,6 +4,8 @@ All logic is in :class:`pedthrow_calc.form.CalculatorForm` (tested without a dis
 module lays out the widgets, copies each keystroke into the form and shows its result. An
 invalid field is marked at the field (red background and the reason beside it), never by a
 dialog or a crash. The title bar carries the answer, e.g. ``pedthrow: 55.6 km/h from 18.78 m``.
+Each field has a small spread field beside it (an sd, or N/TN/U); the speed range of those
+spreads is shown under the speed (issue 6).
 Escape or Ctrl+Q closes the window.
 """
 
@@ -31,6 +33,8 @@ class CalculatorWindow:
         self.entries: dict[str, tk.Entry] = {}
         self.unit_labels: dict[str, ttk.Label] = {}
         self.hint_labels: dict[str, ttk.Label] = {}
+        self.spread_vars: dict[str, tk.StringVar] = {}
+        self.spread_entries: dict[str, tk.Entry] = {}
         self._updating = False
         root.title(self.form.title(self.form.evaluate()))
         root.protocol("WM_DELETE_WINDOW", self.close)
@@ -43,7 +47,9 @@ class CalculatorWindow:
         root.rowconfigure(0, weight=1)
 
         top = ttk.Frame(frame)
-        top.grid(row=0, column=0, columnspan=4, sticky="w", pady=(0, 8))
+        top.grid(row=0, column=0, columnspan=3, sticky="w", pady=(0, 8))
+        ttk.Label(frame, text="spread: sd or N, TN, U").grid(row=0, column=3, sticky="sw",
+                                                               pady=(0, 8))
         ttk.Label(top, text="units").pack(side="left")
         self.units_var = tk.StringVar(value=self.form.units.speed)
         units_box = ttk.Combobox(top, textvariable=self.units_var, values=SPEED_UNIT_NAMES,
@@ -63,31 +69,42 @@ class CalculatorWindow:
             entry.grid(row=row, column=1, sticky="w", padx=4, pady=1)
             unit = ttk.Label(frame, text=self.form.unit_of(name), width=6)
             unit.grid(row=row, column=2, sticky="w")
+            spread_var = tk.StringVar(value=self.form.spreads[name])
+            spread = tk.Entry(frame, textvariable=spread_var, width=14)
+            spread.grid(row=row, column=3, sticky="w", padx=4, pady=1)
             hint = ttk.Label(frame, text="", wraplength=380)
-            hint.grid(row=row, column=3, sticky="w")
+            hint.grid(row=row, column=4, sticky="w")
             var.trace_add("write", lambda *_a, n=name: self._edited(n))
+            spread_var.trace_add("write", lambda *_a, n=name: self._spread_edited(n))
+            self.spread_vars[name], self.spread_entries[name] = spread_var, spread
             self.vars[name], self.entries[name] = var, entry
             self.unit_labels[name], self.hint_labels[name] = unit, hint
         self._normal_bg = self.entries["throw"].cget("background")
 
         out = ttk.LabelFrame(frame, text="result", padding=8)
-        out.grid(row=len(FIELDS) + 1, column=0, columnspan=4, sticky="nsew", pady=(10, 0))
+        out.grid(row=len(FIELDS) + 1, column=0, columnspan=5, sticky="nsew", pady=(10, 0))
         self.speed_var = tk.StringVar(value="")
         ttk.Label(out, textvariable=self.speed_var, font=("TkDefaultFont", 16, "bold")).grid(
             row=0, column=0, columnspan=3, sticky="w"
         )
+        self.range_var = tk.StringVar(value="")
+        ttk.Label(out, textvariable=self.range_var, font=("TkDefaultFont", 12, "bold")).grid(
+            row=1, column=0, columnspan=3, sticky="w")
+        self.range_note_var = tk.StringVar(value="")
+        ttk.Label(out, textvariable=self.range_note_var, wraplength=640).grid(
+            row=2, column=0, columnspan=3, sticky="w", pady=(0, 4))
         self.row_vars = []
         for i in range(10):
             cells = [tk.StringVar(value="") for _ in range(3)]
             for j, var in enumerate(cells):
-                ttk.Label(out, textvariable=var).grid(row=i + 1, column=j, sticky="w", padx=4)
+                ttk.Label(out, textvariable=var).grid(row=i + 3, column=j, sticky="w", padx=4)
             self.row_vars.append(cells)
         self.status_var = tk.StringVar(value="")
         ttk.Label(out, textvariable=self.status_var, foreground=_ERROR_FG, wraplength=640).grid(
-            row=11, column=0, columnspan=3, sticky="w", pady=(6, 0)
+            row=13, column=0, columnspan=3, sticky="w", pady=(6, 0)
         )
         buttons = ttk.Frame(frame)
-        buttons.grid(row=len(FIELDS) + 2, column=0, columnspan=4, sticky="w", pady=(8, 0))
+        buttons.grid(row=len(FIELDS) + 2, column=0, columnspan=5, sticky="w", pady=(8, 0))
         self.figure_button = ttk.Button(buttons, text="Save figure (PNG)...",
                                         command=self._ask_figure)
         self.figure_button.pack(side="left")
@@ -103,12 +120,19 @@ class CalculatorWindow:
         self.form.set(name, self.vars[name].get())
         self.refresh()
 
+    def _spread_edited(self, name: str) -> None:
+        if self._updating:
+            return
+        self.form.set_spread(name, self.spread_vars[name].get())
+        self.refresh()
+
     def _units_changed(self) -> None:
         self.form.set_units(self.units_var.get())
         self._updating = True
         try:
             for name in FIELDS:
                 self.vars[name].set(self.form.texts[name])
+                self.spread_vars[name].set(self.form.spreads[name])
                 self.unit_labels[name].configure(text=self.form.unit_of(name))
         finally:
             self._updating = False
@@ -149,12 +173,18 @@ class CalculatorWindow:
         for name in FIELDS:
             error = result.errors.get(name)
             self.entries[name].configure(background=_BAD if error else self._normal_bg)
+            spread_error = result.spread_errors.get(name)
+            self.spread_entries[name].configure(
+                background=_BAD if spread_error else self._normal_bg)
+            error = error or spread_error
             hint = self.hint_labels[name]
             if error:
                 hint.configure(text=error, foreground=_ERROR_FG)
             else:
                 hint.configure(text=self.form.preset_hint(name), foreground="")
         self.speed_var.set(result.speed_text and f"v_c0 = {result.speed_text}")
+        self.range_var.set(result.range_text and f"range {result.range_text}")
+        self.range_note_var.set(result.range_note if result.ok else "")
         for i, cells in enumerate(self.row_vars):
             row = result.rows[i] if i < len(result.rows) else ("", "", "")
             for var, text in zip(cells, row, strict=True):
