@@ -15,7 +15,8 @@ WITH_FIGURE = os.environ.get("PEDTHROW_NO_FIGURE") != "1"
 
 # What the calculator never imports, but PyInstaller's hooks or optional imports would drag in.
 excludes = [
-    # scipy stays in: pedthrow.uncertainty imports scipy.special at import (not lazily).
+    # scipy stays in: `range` and `fit` need scipy.special and scipy.optimize (the core
+    # imports pedthrow.uncertainty/pedthrow.fitting lazily, on first use).
     "scipy.io", "scipy.datasets", "scipy.misc",
     "pytest", "_pytest", "hypothesis", "xlwings", "formulas", "pandas",
     "IPython", "jedi", "setuptools", "pip", "PyInstaller", "docutils", "sphinx",
@@ -32,7 +33,11 @@ excludes = [
     "tkinter.test", "lib2to3", "pydoc_data",
 ]
 # The workbooks generator (openpyxl) is imported lazily by `pedthrow workbooks`: collect it.
-hiddenimports = ["pedthrow_calc.cli", "pedthrow_calc.gui", "pedthrow_calc.form"]
+hiddenimports = ["pedthrow_calc.cli", "pedthrow_calc.gui", "pedthrow_calc.form",
+                 "pedthrow_calc.analysis"]
+# pedthrow/__init__.py imports these through importlib (PEP 562 __getattr__), which
+# PyInstaller's import scan cannot see; `pedthrow range` and `pedthrow fit` need them.
+hiddenimports += ["pedthrow.fitting", "pedthrow.uncertainty"]
 hiddenimports += collect_submodules("pedthrow_workbooks")
 if WITH_FIGURE:
     hiddenimports += ["pedthrow_calc.figure", "matplotlib.backends.backend_agg"]
