@@ -176,3 +176,85 @@ def test_save_figure(tmp_path):
     message = form.save_figure(tmp_path / "case.png")
     assert message.startswith("saved")
     assert (tmp_path / "case.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ------------------------------------------------------------------ speed range (issue 6)
+
+
+def test_range_starts_with_the_fig6_sds_around_the_case():
+    # Fig 6's standard deviations (f_p 0.20, theta 0.80 deg) around the case's own values,
+    # 20,000 draws, seed 1: the core's numbers.
+    from pedthrow_calc.form import FIG6_SDS, WINDOW_SAMPLES
+
+    form = CalculatorForm(units="km/h")
+    assert form.spreads["f_p"] == FIG6_SDS["f_p"] == "0.20"
+    assert form.spreads["theta"] == "0.80"
+    form.set("throw", "18.78")
+    result = form.evaluate()
+    r = pt.speed_range(18.78, f_p=pt.Normal(0.74, 0.20), theta=pt.Normal(5.9, 0.80),
+                       n=WINDOW_SAMPLES, seed=1)
+    assert result.range_case.result.low == r.low
+    assert result.range_case.result.high == r.high
+    expected = " - ".join(f"{from_si(v, 'km/h'):.1f} km/h" for v in (r.low, r.median, r.high))
+    assert result.range_text == expected
+    assert "20,000 draws, seed 1" in result.range_note
+    # the median of the sd spreads sits on the case's own speed (within 0.1 km/h)
+    assert abs(from_si(r.median, "km/h") - result.case.speed) < 0.1
+
+
+def test_range_follows_the_spread_fields():
+    form = CalculatorForm(units="m/s")
+    form.set("throw", "18.78")
+    form.set_spread("theta", "")
+    form.set_spread("f_p", "U(0.7, 0.8)")
+    form.set_spread("throw", "0.5")
+    result = form.evaluate()
+    r = pt.speed_range(pt.Normal(18.78, 0.5), f_p=pt.Uniform(0.7, 0.8), n=20_000, seed=1)
+    assert result.range_case.result.median == r.median
+    for name in FIELDS:
+        form.set_spread(name, "")
+    result = form.evaluate()
+    assert result.ok and result.range_case is None and "spread" in result.range_note
+
+
+def test_bad_spread_marks_its_field_and_keeps_the_speed():
+    form = CalculatorForm(units="km/h")
+    form.set("throw", "18.78")
+    form.set_spread("h", "N(1, 0.5)")  # 2.3 % below h = 0: more than is truncated
+    result = form.evaluate()
+    assert result.ok and result.speed_text == "55.6 km/h"  # README worked example
+    assert set(result.spread_errors) == {"h"} and "h >= 0" in result.spread_errors["h"]
+    assert result.range_text == "" and result.range_note.startswith("no range")
+    form.set_spread("h", "abc")
+    assert "sd >= 0" in form.evaluate().spread_errors["h"]
+
+
+def test_changing_units_converts_the_spreads():
+    form = CalculatorForm(units="m/s")
+    form.set("throw", "18.78")
+    form.set_spread("throw", "0.3048")
+    form.set_spread("h", "U(0.6096, 1.2192)")
+    before = form.evaluate().range_case.result
+    form.set_units("mph")
+    assert form.spreads["throw"] == "1" and form.spreads["h"] == "U(2, 4)"
+    assert form.spreads["f_p"] == "0.20"  # a ratio has no unit
+    after = form.evaluate().range_case.result
+    # the same case; the converted throw is typed with 6 significant digits (61.6142 ft)
+    assert after.median == pytest.approx(before.median, rel=1e-5)
+
+
+@settings(max_examples=150, deadline=None)
+@given(spreads=st.fixed_dictionaries({name: _TEXT for name in ("throw", "f_p", "h", "x_L")}),
+       units=st.sampled_from(["m/s", "km/h", "mph"]))
+def test_any_spread_typing_never_raises(spreads, units):
+    form = CalculatorForm(units=units)
+    form.set("throw", "18.78")
+    for name, text in spreads.items():
+        form.set_spread(name, text)
+    result = form.evaluate()
+    assert result.ok  # a spread never takes the speed away
+    if result.range_case is not None:
+        assert result.range_text and not result.spread_errors
+    else:
+        assert result.range_note
+        assert set(result.spread_errors) <= set(FIELDS)

@@ -148,6 +148,18 @@ def test_window_widgets_in_process(xvfb_display, tmp_path):
         assert root.title() == EXPECTED_TITLE
         assert window.speed_var.get() == "v_c0 = 55.6 km/h"
         assert window.result.case.speed == from_si(pt.vehicle_speed(18.78), "km/h")
+        # issue 6: the speed range with the Fig 6 sds, and a bad spread marked at its field
+        assert window.range_var.get() == f"range {window.result.range_text}"
+        assert window.range_var.get().startswith("range 43.7 km/h - 55.6 km/h - 63.9 km/h")
+        assert window.spread_vars["f_p"].get() == "0.20"
+        window.spread_entries["h"].insert(0, "N(1, 0.5)")
+        root.update()
+        assert window.spread_entries["h"].cget("background") == gui._BAD
+        assert "h >= 0" in window.hint_labels["h"].cget("text")
+        assert window.speed_var.get() == "v_c0 = 55.6 km/h" and window.range_var.get() == ""
+        window.spread_entries["h"].delete(0, "end")
+        root.update()
+        assert window.range_var.get().startswith("range 43.7 km/h")
         normal = window.entries["theta"].cget("background")
         window.entries["theta"].insert(0, "95")
         root.update()
