@@ -655,13 +655,13 @@ def test_throw_fit_bad_data_is_one_clear_error(speeds, throws, kwargs, code, wor
     assert udfs.THROW_FIT_NOTES(speeds, throws, **kwargs) == result
 
 
-@pytest.mark.parametrize("speeds, throws", [
-    ([1.0, 2.0], [1e-300, 0.0]),          # ZeroDivisionError in the core's fit_feq
-    ([1.0, 2.0, 3.0], [1e300, 1.0, 2.0]),  # OverflowError there (reported to the core owner)
+@pytest.mark.parametrize("speeds, throws, reason", [
+    ([1.0, 2.0], [1e-300, 0.0], "too small for f_eq"),   # once a ZeroDivisionError in the core
+    ([1.0, 2.0, 3.0], [1e300, 1.0, 2.0], "<= 10000 m"),  # once an OverflowError there
 ])
-def test_throw_fit_extreme_data_is_an_error_not_an_exception(speeds, throws):
+def test_throw_fit_extreme_data_is_an_error_not_an_exception(speeds, throws, reason):
     result = udfs.THROW_FIT(column(speeds), column(throws))
-    assert error_of(result) == "#NUM!" and "floating point" in result.reason
+    assert error_of(result) == "#NUM!" and reason in result.reason
 
 
 def test_throw_fit_parameters_and_bounds_reach_the_core():

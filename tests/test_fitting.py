@@ -353,3 +353,20 @@ def test_fit_test_data_runs_the_three_fits():
 def test_bad_input_raises_a_clear_error(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+@pytest.mark.parametrize(
+    "speeds, throws, message",
+    [
+        ([1.0, 2.0], [1e-300, 0.0], "too small for f_eq"),
+        ([1.0, 2.0, 3.0], [1e300, 1.0, 2.0], r"throws\[0\] must be >= 0 and <= 10000 m"),
+        ([1e-300, 2e-300], [1.0, 1.0], "every speed is 0"),
+        ([-1.0, 2.0, 3.0], [1.0, 2.0, 3.0], r"speeds\[0\] must be >= 0 and <= 150 m/s \(got -1\.0"),
+        ([200.0, 2.0, 3.0], [1.0, 2.0, 3.0], r"speeds\[0\] must be >= 0 and <= 150 m/s"),
+    ],
+)
+def test_degenerate_data_is_a_value_error(speeds, throws, message):
+    # Reported by the add-in's fuzzing: these raised ZeroDivisionError, OverflowError or
+    # LinAlgError, or showed numpy reprs in the message.
+    with pytest.raises(ValueError, match=message):
+        pt.fit_test_data(speeds, throws)

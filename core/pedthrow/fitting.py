@@ -46,7 +46,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.special import ndtri
 
-from .parameters import PRESETS, G, resolve_parameters
+from .parameters import PRESETS, V_MAX, G, resolve_parameters
 from .reconstruction import reconstruction_coefficients
 from .throw import throw_distance
 from .xl_models import BilinearXL
@@ -152,6 +152,11 @@ def residual_statistics(residuals) -> ResidualStatistics:
     )
 
 
+_MAX_TEST_THROW = 10_000.0
+"""Longest throw accepted in test data, [m]: far beyond any throw at V_MAX = 150 m/s
+(about 2 km with f_eq = 0.5), short of overflow in the fits' sums of squares."""
+
+
 def _data(speeds, throws, *, positive_speed=False, positive_throw=False):
     """Validated 1-D float arrays of equal length (any shape of equal size is flattened)."""
     out = []
@@ -167,14 +172,16 @@ def _data(speeds, throws, *, positive_speed=False, positive_throw=False):
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
             raise ValueError(
-                f"{name}[{k}] is not a finite number ({arr[k]!r}): test data must not hold NaN "
-                f"or inf ({int(bad.sum())} such value(s))"
+                f"{name}[{k}] is not a finite number ({float(arr[k])!r}): test data must not "
+                f"hold NaN or inf ({int(bad.sum())} such value(s))"
             )
-        neg = (arr <= 0) if positive else (arr < 0)
+        top = V_MAX if name == "speeds" else _MAX_TEST_THROW
+        neg = ((arr <= 0) if positive else (arr < 0)) | (arr > top)
         if neg.any():
             k = int(np.flatnonzero(neg)[0])
-            rule = "> 0" if positive else ">= 0"
-            raise ValueError(f"{name}[{k}] must be {rule} (got {arr[k]!r})")
+            rule = ("> 0" if positive else ">= 0") + f" and <= {top:g}"
+            unit = "m/s" if name == "speeds" else "m"
+            raise ValueError(f"{name}[{k}] must be {rule} {unit} (got {float(arr[k])!r})")
         out.append(arr)
     if out[0].size != out[1].size:
         raise ValueError(
@@ -655,7 +662,12 @@ def fit_reconstruction(
     # Starts: the straight line s = B + v^2 / A^2 (exact on noise-free data) and the best B of
     # a scan with A profiled out (A is linear for fixed B).
     starts = []
-    slope, intercept = np.polyfit(v * v, s, 1) if np.ptp(v) > 0 else (math.nan, math.nan)
+    slope, intercept = math.nan, math.nan
+    if np.ptp(v * v) > 0:
+        try:
+            slope, intercept = np.polyfit(v * v, s, 1)
+        except np.linalg.LinAlgError:  # degenerate data: the scan below still runs
+            pass
     if slope > 0 and b_lo <= intercept < min(b_hi, s.max()):
         starts.append((1.0 / math.sqrt(slope), intercept))
     span = max(float(np.ptp(s)), 1.0)
@@ -754,15 +766,21 @@ def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
     if sww == 0:
         raise ValueError("every speed is 0: the test data do not determine f_eq")
     c = float(np.sum(w * s)) / sww
-    if c <= 0:
+    if not (c > 0 and math.isfinite(c) and math.isfinite(1.0 / c)):
         raise ValueError("the throws do not determine a positive f_eq (all throws are 0)")
     r = c * w - s
     Q = float(np.sum(r * r))
     s2 = Q / (n - 1) if n > 1 else math.nan
     se_c = math.sqrt(s2 / sww) if n > 1 else math.nan
+    try:
+        standard_error = se_c / c**2
+    except (ZeroDivisionError, OverflowError):
+        raise ValueError(
+            f"the throws are too small for f_eq to be a number (f_eq = {1.0 / c:.3g})"
+        ) from None
     return FeqFit(
         f_eq=1.0 / c,
-        standard_error=se_c / c**2,
+        standard_error=standard_error,
         Q=Q,
         n=n,
         residual_sd=math.sqrt(s2) if n > 1 else math.nan,
