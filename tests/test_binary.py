@@ -60,6 +60,36 @@ def test_binary_throw_and_worked_example(binary):
     assert done.returncode == 0 and "55.6 km/h" in done.stdout  # README worked example
 
 
+def test_binary_range_json_equals_the_core(binary):
+    # issue 6: pedthrow.uncertainty (imported lazily by the core) is in the frozen build;
+    # Fig 6 spreads, 100,000 draws, the fixed seed 1: the same floats as the core.
+    done = run(binary, "range", "18.78", "--preset", "fig6", "--units", "km/h", "--json")
+    assert done.returncode == 0, done.stderr
+    data = json.loads(done.stdout)
+    r = pt.speed_range(18.78, **pt.FIG6_SPREADS, n=100_000, seed=1)
+    assert (data["low"], data["median"], data["high"]) == tuple(
+        from_si(v, "km/h") for v in (r.low, r.median, r.high))
+    assert data["seed"] == 1 and data["truncated"] == {"f_p": 1}
+
+
+def test_binary_fit_json_equals_the_core(binary, tmp_path):
+    # issue 6: pedthrow.fitting (scipy.optimize) is in the frozen build.
+    import numpy as np
+
+    speeds = np.linspace(6.0, 20.0, 8)
+    throws = pt.throw_distance(speeds, f_p=0.75, theta=10.0) + np.array(
+        [0.3, -0.2, 0.5, -0.4, 0.1, 0.0, -0.3, 0.2])
+    path = tmp_path / "tests.csv"
+    path.write_text("speed,throw\n" + "".join(f"{float(v)!r},{float(s)!r}\n"
+                                             for v, s in zip(speeds, throws, strict=True)))
+    done = run(binary, "fit", str(path), "--json")
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)["summary"]
+    expected = pt.fit_test_data(speeds, throws).summary()
+    # the frozen numpy/scipy are the installed ones: the same floats (NaN is JSON null)
+    assert summary == {k: (None if v != v else v) for k, v in expected.items()}
+
+
 @pytest.mark.parametrize(
     "args, word",
     [
@@ -68,6 +98,9 @@ def test_binary_throw_and_worked_example(binary):
         (["speed", "18", "--phi", "40"], "--f-p/--phi"),
         (["speed", "18", "--units", "kph"], "--units"),
         (["speed"], "THROW"),
+        (["range", "18.78", "--spread", "h=N(1, 0.5)"], "--spread h"),
+        (["range", "18.78", "--spread", "foo=1"], "--spread"),
+        (["fit", "/nonexistent/tests.csv"], "tests.csv"),
     ],
 )
 def test_binary_bad_input_exits_2_with_one_line(binary, args, word):
