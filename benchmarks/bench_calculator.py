@@ -6,6 +6,7 @@
                                                       # measures one-file and no-figure builds
 
 Wall time is from process start to exit for one ``pedthrow speed 18.78`` (answer printed),
+and for ``range`` (issue 6: Fig 6 spreads, 100,000 draws) and ``fit`` of 12 tests;
 the median of 15 runs after one warm-up run (file cache warm), next to the reference
 ``python -c "import numpy, scipy"`` and the source install ``python -m pedthrow speed 18.78``
 on the same machine. The issue's goal: the answer within 0.7 s for the one-folder build.
@@ -60,6 +61,37 @@ def report(label: str, command: list[str], size: float | None = None) -> None:
     print(f"  {label:<44} {size_text}   {median:6.3f} s median  {worst:6.3f} s max")
 
 
+def _test_data_csv() -> str:
+    """12 made-up wrap tests: the model at f_p 0.75, theta 10 deg, plus fixed deviations."""
+    import numpy as np
+    import pedthrow as pt
+
+    speeds = np.linspace(5.0, 22.0, 12)
+    deviations = np.array([0.3, -0.2, 0.5, -0.4, 0.1, 0.0, -0.3, 0.2, 0.6, -0.5, 0.1, -0.1])
+    throws = pt.throw_distance(speeds, f_p=0.75, theta=10.0) + deviations
+    return "speed,throw\n" + "".join(f"{v:.3f},{s:.3f}\n" for v, s in zip(speeds, throws,
+                                                                         strict=True))
+
+
+def window_update_times(edits: int = 50) -> None:
+    """Time of one window update (CalculatorForm.evaluate: the speed, its comparisons and
+    the range of WINDOW_SAMPLES draws) per keystroke, without a display."""
+    from pedthrow_calc.form import WINDOW_SAMPLES, CalculatorForm
+
+    form = CalculatorForm(units="km/h")
+    form.set("throw", "18.78")
+    form.evaluate()  # imports scipy.special once
+    times = []
+    for i in range(edits):
+        form.set("throw", f"{18.0 + 0.01 * i:.2f}")
+        t0 = time.perf_counter()
+        result = form.evaluate()
+        times.append(time.perf_counter() - t0)
+        assert result.range_case is not None
+    print(f"  window update with the range ({WINDOW_SAMPLES:,} draws, Fig 6 sds), {edits} edits:"
+          f" {statistics.median(times) * 1e3:.1f} ms median, {max(times) * 1e3:.1f} ms max")
+
+
 def main() -> int:
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}, Python "
           f"{sys.version.split()[0]}, {RUNS} runs after a warm-up, wall time start to exit")
@@ -79,6 +111,19 @@ def main() -> int:
     report("  ... speed 18.78 --json", [str(ONE_FOLDER), "speed", "18.78", "--json"])
     report("  ... speed 18.78 --png (matplotlib loaded)",
            [str(ONE_FOLDER), "speed", "18.78", "--png", os.devnull])
+    # issue 6: a speed range (Fig 6 spreads, the default 100,000 draws) and a fit, from
+    # process start to the answer printed
+    report("  ... range 18.78 --preset fig6 (100,000 draws)",
+           [str(ONE_FOLDER), "range", "18.78", "--preset", "fig6"])
+    report("  ... range 18.78 --preset fig6 --sensitivity",
+           [str(ONE_FOLDER), "range", "18.78", "--preset", "fig6", "--sensitivity"])
+    report("  ... range 18.78 --preset fig6 --samples 1000000",
+           [str(ONE_FOLDER), "range", "18.78", "--preset", "fig6", "--samples", "1000000"])
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "tests.csv"
+        data.write_text(_test_data_csv())
+        report("  ... fit tests.csv (12 tests)", [str(ONE_FOLDER), "fit", str(data)])
+    window_update_times()
     parts = sorted(((size_mb(p), p.name) for p in (folder / "_internal").iterdir()
                     if not p.is_symlink()), reverse=True)[:8]
     print("  largest parts of the one-folder build: "
