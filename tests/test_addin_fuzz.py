@@ -185,7 +185,7 @@ SPREADS = {  # Excel argument -> (mean or midpoint range, relative spread, unit 
 def spread_of(draw, name):
     (lo, hi), kind = SPREADS[name]
     mid = draw(st.floats(min_value=lo, max_value=hi))
-    half = draw(st.floats(min_value=1e-3, max_value=0.1)) * mid
+    half = draw(st.floats(min_value=1e-3, max_value=0.1)) * max(abs(mid), 1.0)  # mid may be 0
     form = draw(st.sampled_from(["number", "N", "TN", "U"]))
     if form == "number":
         return mid, mid
