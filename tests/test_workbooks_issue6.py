@@ -1,0 +1,426 @@
+"""Template workbooks, issue 6: the Monte Carlo speed range of the Reconstruction template and
+the Fitting template (THROW_FIT on the user's own test data).
+
+As for issue 4 (``tests/test_workbooks.py``, whose helpers this file uses): the ``formulas``
+package recalculates the workbooks with the UDF names bound to the add-in, LibreOffice
+recalculates the built-in cells on its own, openpyxl reads back the structure. Expected
+values come from the core: ``pt.speed_range`` (same samples, seed, percentiles) and
+``pt.fit_test_data(...).summary()`` / ``pt.fit_feq`` on the data converted to SI.
+
+Tolerances. UDF cells against the core, 1e-9 relative (the issue's): the add-in calls the
+same core function on the same numbers, so anything above ~1e-12 would be a conversion
+error. The built-in f_eq of Eq 13 against the core, 1e-9 in ``formulas`` and 1e-14 in
+LibreOffice (15 digits written, as in test_workbooks.py): it is the same closed form
+c = sum(w s)/sum(w^2) summed in another order. The standard error and SD sum squares of
+residuals that are differences of ~10 m numbers: a few ulps of 10 m on a residual of ~1 m,
+hence 1e-12 relative for those in LibreOffice.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import openpyxl
+import pedthrow as pt
+import pytest
+import test_workbooks as tw
+from pedthrow.units import UNIT_SYSTEMS
+from pedthrow_workbooks import fitting, libreoffice, reconstruction
+from pedthrow_workbooks.reconstruction import ReconstructionCase
+
+REL = 1e-9
+REL_LO = 1e-14
+REL_LO_SQUARES = 1e-12  # sums of squared residuals (differences of ~10 m throws)
+
+# -- cases -------------------------------------------------------------------------------
+_EXAMPLE = fitting.example_rows("km/h")
+_BLANK = (None, None)
+
+
+def _forward_rows():
+    """Child forward-projection data in mph/ft: Eqs 1-10 with alpha = 1.2, +-6 % scatter."""
+    v = np.array([4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0])
+    s = pt.throw_distance(v, collision="forward", alpha=1.2, h=0.5)
+    s = s * (1 + 0.06 * np.array([0.3, -0.9, 0.6, -0.2, 1.0, -0.5, 0.1]))
+    return [(round(pt.from_si(a, "mph"), 1), round(pt.from_si(b, "ft"), 1))
+            for a, b in zip(v, s, strict=True)]
+
+
+FIT_CASES = {
+    # The template as shipped, with blank rows between the tests (ignored by both columns).
+    "kmh-wrap-gaps": {"rows": _EXAMPLE[:3] + [_BLANK] + _EXAMPLE[3:7] + [_BLANK, _BLANK]
+                      + _EXAMPLE[7:]},
+    # Forward projection in mph/ft with a fixed h and wider f_p bounds; a paste area of 20
+    # rows (the same generator loop as the 200 of the template; the formulas package takes
+    # ~0.04 s per row to compile, and the 200-row area is tested in the case above).
+    "mph-forward": {"units": "mph", "collision": "forward", "rows": _forward_rows(),
+                    "fixed": {"h": 1.64, "f_p_min": 0.6, "f_p_max": 0.9}, "paste_rows": 20},
+}
+# Bad data: (rows, words the built-in status line must contain). LibreOffice only: the
+# add-in's refusal of the same data is tested in tests/test_addin_udfs.py.
+BAD_FIT_CASES = {
+    "half-blank": (_EXAMPLE[:4] + [(50.0, None)], "not both"),
+    "text": (_EXAMPLE[:4] + [(50.0, "n/a")], "text"),
+    "one-point": (_EXAMPLE[:1], "fewer test points than fitted parameters"),
+    "negative": (_EXAMPLE[:4] + [(50.0, -3.0)], "negative"),
+    "empty": ([], "no test data"),
+}
+RANGE_CASES = {
+    # mph/ft: the throw's own spread and h's spread in ft, the Fig 6 preset for f_p and theta.
+    "mph-fig6": ReconstructionCase(units="mph", throw=61.6, spreads=(
+        ("throw", "N(61.6, 1.0)"), ("h", "TN(3.3, 0.3, 2.5, 4.0)")), spread_preset="fig6",
+        samples=20_000, seed=7, percentiles=(2.5, 97.5)),
+}
+# A spread that leaves the parameter's domain (f_p ~ N(0.3, 0.2): 7 % below 0) is refused.
+BAD_RANGE = ReconstructionCase(spreads=(("f_p", "N(0.3, 0.2)"),), samples=2_000)
+
+
+def _factors(units):
+    system = UNIT_SYSTEMS[units]
+    return (pt.to_si(1.0, system["speed"]), pt.to_si(1.0, system["length"]),
+            pt.to_si(1.0, system["mass"]))
+
+
+def _core_fit(case: dict):
+    """The core's fit of a case's data, and the summary converted to the case's units."""
+    units = case.get("units", "km/h")
+    S, L, M = _factors(units)
+    rows = [r for r in case["rows"] if r != _BLANK]
+    v = np.array([a for a, _ in rows]) * S
+    s = np.array([b for _, b in rows]) * L
+    fixed = dict(case.get("fixed", {}))
+    bounds = None
+    if "f_p_min" in fixed or "f_p_max" in fixed:
+        bounds = {"f_p": (fixed.pop("f_p_min"), fixed.pop("f_p_max"))}
+    scale = {"h": L, "x_L": L, "m_c": M, "m_p": M}
+    fixed = {k: x * scale.get(k, 1.0) for k, x in fixed.items()}
+    collision = case.get("collision", "wrap")
+    fit = pt.fit_test_data(v, s, collision=collision, bounds=bounds, **fixed)
+    per_unit = {"speed": 1 / S, "length": 1 / L, "recon_a": math.sqrt(L) / S}
+    summary = []
+    for key, (_k, _labels, kind, *_rest) in zip(fit.summary(), fitting._RESULTS, strict=True):
+        value = fit.summary()[key]
+        summary.append(bool(value) if kind == "bool" else value * per_unit.get(kind, 1.0))
+    return fit, summary, v, s, fixed
+
+
+# -- generating and computing --------------------------------------------------------------
+@pytest.fixture(scope="module")
+def books(tmp_path_factory):
+    d = tmp_path_factory.mktemp("issue6")
+    out = {}
+    for key, case in FIT_CASES.items():
+        out[f"fit-{key}"] = d / f"fit-{key}.xlsx"
+        fitting.write(out[f"fit-{key}"], **case)
+    for key, (rows, _) in BAD_FIT_CASES.items():
+        out[f"bad-{key}"] = d / f"bad-{key}.xlsx"
+        fitting.write(out[f"bad-{key}"], rows=rows, paste_rows=20)
+    for key, case in RANGE_CASES.items():
+        out[f"range-{key}"] = d / f"range-{key}.xlsx"
+        reconstruction.write(out[f"range-{key}"], case)
+    out["range-bad"] = d / "range-bad.xlsx"
+    reconstruction.write(out["range-bad"], BAD_RANGE)
+    return out
+
+
+def _formulas_values(path):
+    import formulas
+
+    registry, saved = tw._bind_addin()
+    try:
+        solution = formulas.ExcelModel().loads(str(path)).finish().calculate()
+    finally:
+        tw._restore(registry, saved)
+    prefix = f"'[{path.name}]".upper()
+    titles = {t.upper(): t for t in openpyxl.load_workbook(path).sheetnames}
+    values = {}
+    for ref, ranges in solution.items():
+        if not ref.upper().startswith(prefix) or "!" not in ref or not hasattr(ranges, "value"):
+            continue
+        sheet, coord = ref.rsplit("!", 1)
+        sheet = titles.get(sheet[len(prefix):].strip("'"))
+        if sheet:
+            values.update(tw._array_cells(sheet, coord, ranges))
+    return values
+
+
+@pytest.fixture(scope="module")
+def computed(books):
+    """{key: {(sheet, cell): value}} by the formulas package, add-in bound."""
+    if tw.EXCEL_FUNCTIONS is None:
+        pytest.skip("pedthrow_xl.udfs (the add-in) is not installed")
+    keys = [f"fit-{k}" for k in FIT_CASES] + [f"range-{k}" for k in RANGE_CASES]
+    return {k: _formulas_values(books[k]) for k in keys}
+
+
+@pytest.fixture(scope="module")
+def lo(books, tmp_path_factory):
+    tw._require_libreoffice()
+    keys = list(books)
+    outputs = libreoffice.convert([books[k] for k in keys], tmp_path_factory.mktemp("lo6"))
+    return {k: tw._lo_values(openpyxl.load_workbook(p, data_only=True))
+            for k, p in zip(keys, outputs, strict=True)}
+
+
+def _named(values, wb, name):
+    return [values.get(cell) for cell in tw._cells_of(wb, name)]
+
+
+def _same(got, want, rel):
+    if isinstance(want, bool):
+        return got is want
+    if isinstance(want, float) and math.isnan(want):
+        return got == "#N/A"
+    return tw._close(got, want, rel)
+
+
+# -- the Fitting template: structure -------------------------------------------------------
+def test_fitting_is_one_of_the_templates(tmp_path):
+    from pedthrow_workbooks import TEMPLATES, write_workbooks
+
+    assert "pedthrow-fitting.xlsx" in TEMPLATES
+    paths = write_workbooks(tmp_path)
+    wb = openpyxl.load_workbook(tmp_path / "pedthrow-fitting.xlsx")
+    assert wb.sheetnames == ["Fitting", "About"] and len(paths) == len(TEMPLATES)
+
+
+def test_fitting_structure(books):
+    wb = openpyxl.load_workbook(books["fit-kmh-wrap-gaps"])
+    ws = wb["Fitting"]
+    functions = {n.upper() for n in tw.UDF_NAMES}
+    assert not {n.upper() for n in wb.defined_names} & functions
+    assert all(wb.defined_names[n].localSheetId is None for n in wb.defined_names)
+    rules = {}
+    for dv in ws.data_validations.dataValidation:
+        for rng in dv.sqref.ranges:
+            for row in ws[rng.coord] if ":" in rng.coord else ((ws[rng.coord],),):
+                for cell in row:
+                    rules[cell.coordinate] = dv
+    for name in (n for n in wb.defined_names if n.startswith("input_")):
+        ((_, coord),) = tw._cells_of(wb, name)
+        assert ws[coord].protection.locked is False and ws[coord].comment, name
+        assert rules[coord].showErrorMessage and rules[coord].allow_blank, name
+    paste = tw._cells_of(wb, "fit_speeds") + tw._cells_of(wb, "fit_throws")
+    assert len(paste) == 2 * fitting.ROWS
+    assert all(ws[c].protection.locked is False and c in rules for _, c in paste)
+    for name in ("fit_row", "fit_f_eq", "fit_f_eq_native", "fit_model_throw"):
+        assert all(ws[c].protection.locked is True for _, c in tw._cells_of(wb, name)), name
+    assert ws.protection.sheet is True and not ws.protection.password
+    for sheet in wb.worksheets:
+        assert sheet.print_area and str(sheet.page_setup.paperSize) == sheet.PAPERSIZE_A4
+        assert sheet.page_setup.fitToWidth == 1 and sheet.sheet_properties.pageSetUpPr.fitToPage
+        for row in sheet.iter_rows():
+            for cell in row:
+                if cell.protection.locked is False:
+                    assert cell.fill.fgColor.rgb.endswith("FFF2CC"), cell
+    (chart,) = ws._charts
+    assert chart.tagname == "scatterChart" and len(chart.series) == 3
+    # Number formats at the model's precision; every UDF cell has a named twin.
+    assert ws[tw._cells_of(wb, "fit_f_eq")[0][1]].number_format == "0.000"
+    formulas_ = tw._formula_cells(wb)
+    named = {cell: n for n in wb.defined_names for cell in tw._cells_of(wb, n)}
+    for cell, text in formulas_.items():
+        if tw.UDF_CALL.search(text):
+            assert f"{named[cell]}_native" in wb.defined_names, cell
+    text = " ".join(str(c.value) for row in wb["About"].iter_rows() for c in row if c.value)
+    for eq in ("Eq 13", "Eqs 22", "23 (A, B", "24", "SAE Technical Paper 2001-01-0898"):
+        assert eq in text
+
+
+def test_fitting_validations_refuse_bad_data(books):
+    import formulas
+
+    wb = openpyxl.load_workbook(books["fit-kmh-wrap-gaps"])
+    ws = wb["Fitting"]
+    (_, speed), = tw._cells_of(wb, "fit_speeds")[:1]
+    for dv in ws.data_validations.dataValidation:
+        if speed in {r.coord.split(":")[0] for r in dv.sqref.ranges}:
+            check = formulas.Parser().ast("=" + dv.formula1)[1].compile()
+            verdict = [bool(np.asarray(check(x)).ravel()[0]) for x in (0.0, 50.0, -1.0)]
+            assert verdict == [True, True, False]
+            assert not np.asarray(check("n/a")).ravel()[0]
+            break
+    else:
+        pytest.fail("no validation on the paste area")
+
+
+# -- the Fitting template: formulas package, add-in bound ---------------------------------
+@pytest.mark.parametrize("key", list(FIT_CASES))
+def test_fitting_udf_row_equals_the_core(books, computed, key):
+    wb = openpyxl.load_workbook(books[f"fit-{key}"])
+    values = computed[f"fit-{key}"]
+    _, want, *_ = _core_fit(FIT_CASES[key])
+    got = _named(values, wb, "fit_row")
+    bad = [(k[0], g, w) for k, g, w in zip(fitting._RESULTS, got, want, strict=True)
+           if not _same(g, w, REL)]
+    assert not bad
+    # The readable column shows the same figures, add-in and built-in.
+    for j, (name, *_rest) in enumerate(fitting._RESULTS):
+        assert _named(values, wb, f"fit_{name}") == [got[j]]
+    assert _named(values, wb, "fit_header") == _named(values, wb, "fit_header_native")
+    assert _named(values, wb, "fit_reason") == [""]
+    assert _named(values, wb, "fit_status_native")[0].startswith("OK")
+
+
+@pytest.mark.parametrize("key", list(FIT_CASES))
+def test_fitting_native_twin_is_eq13_closed_form(books, computed, key):
+    # The built-in column holds n and the fit of Eq 13 (closed form), #N/A for Eqs 22-24.
+    wb = openpyxl.load_workbook(books[f"fit-{key}"])
+    values = computed[f"fit-{key}"]
+    fit, *_ = _core_fit(FIT_CASES[key])
+    udf = _named(values, wb, "fit_row")
+    nat = _named(values, wb, "fit_row_native")
+    closed = [closed for *_, closed in fitting._RESULTS]
+    for (name, *_), u, n, c in zip(fitting._RESULTS, udf, nat, closed, strict=True):
+        if c:
+            assert tw._close(n, u, REL), (name, n, u)
+        else:
+            assert n == "#N/A", name
+    assert tw._close(_named(values, wb, "fit_f_eq_native")[0], fit.index.f_eq, REL)
+
+
+@pytest.mark.parametrize("key", list(FIT_CASES))
+def test_fitting_residual_table_and_curves(books, computed, key):
+    wb = openpyxl.load_workbook(books[f"fit-{key}"])
+    values = computed[f"fit-{key}"]
+    case = FIT_CASES[key]
+    fit, _, v, s, fixed = _core_fit(case)
+    S, L, _ = _factors(case.get("units", "km/h"))
+    rows = case["rows"]
+    filled = [i for i, r in enumerate(rows) if r != _BLANK]
+    residual = _named(values, wb, "fit_index_residual_native")
+    model = _named(values, wb, "fit_model_throw")
+    model_residual = _named(values, wb, "fit_model_residual")
+    # Blank rows, between the tests and after them, are blank in every column.
+    for i in set(range(case.get("paste_rows", fitting.ROWS))) - set(filled):
+        assert residual[i] == model[i] == model_residual[i] == "", i
+    # Eq 13's residuals are the core's (model minus measured), in the sheet's length unit.
+    for k, i in enumerate(filled):
+        assert tw._close(residual[i], fit.index.residuals[k] / L, REL), i
+    # Eq 22: the fitted model at each test's speed is the core's model there.
+    params = dict(fit.model.model_parameters)
+    throws = pt.throw_distance(v, **params) / L
+    for k, i in enumerate(filled):
+        assert tw._close(model[i], float(throws[k]), REL), i
+        # a difference of two throws: 1e-9 of the throw, not of the residual
+        assert abs(model_residual[i] - fit.model.residuals[k] / L) <= REL * s[k] / L, i
+    # Curves: Eq 13 at the fitted f_eq (built-in) and the fitted model (add-in).
+    speeds = np.array(_named(values, wb, "fit_curve_speed_native"), dtype=float)
+    index = _named(values, wb, "fit_curve_index_native")
+    want = (speeds * S) ** 2 / (2 * pt.G * fit.index.f_eq) / L
+    assert all(tw._close(a, float(b), REL) for a, b in zip(index, want, strict=True))
+    curve = _named(values, wb, "fit_curve_model")
+    want = pt.throw_distance(speeds * S, **params) / L
+    assert all(tw._close(a, float(b), REL) for a, b in zip(curve, want, strict=True))
+
+
+# -- LibreOffice: the built-in cells alone -------------------------------------------------
+@pytest.mark.parametrize("key", list(FIT_CASES))
+def test_libreoffice_fitting_native_cells_equal_the_core(books, lo, key):
+    wb = openpyxl.load_workbook(books[f"fit-{key}"])
+    values = lo[f"fit-{key}"]
+    fit, *_ = _core_fit(FIT_CASES[key])
+    L = _factors(FIT_CASES[key].get("units", "km/h"))[1]
+    want = {"n": fit.index.n, "f_eq": fit.index.f_eq, "se_f_eq": fit.index.standard_error,
+            "mean_index": fit.index.statistics.mean / L, "sd_index": fit.index.statistics.sd / L}
+    for name, w in want.items():
+        (got,) = _named(values, wb, f"fit_{name}_native")
+        rel = REL_LO_SQUARES if name in ("se_f_eq", "sd_index", "mean_index") else REL_LO
+        assert tw._close(got, w, rel), (name, got, w)
+    assert _named(values, wb, "fit_status_native")[0].startswith("OK")
+    # Without the add-in: its cells are errors, nothing else is, except the #N/A on purpose.
+    formulas_ = tw._formula_cells(wb)
+    udf = {c for c, t in formulas_.items() if tw.UDF_CALL.search(t)}
+    meant = set()
+    for j, (name, *_r, closed) in enumerate(fitting._RESULTS):
+        if not closed:
+            meant |= set(tw._cells_of(wb, f"fit_{name}_native"))
+            meant.add(tw._cells_of(wb, "fit_row_native")[j])
+    for name in ("fit_notes_native", "fit_model_throw_native", "fit_curve_model_native"):
+        meant |= set(tw._cells_of(wb, name))
+    # Cells computed from the add-in's cells (they show its error without it).
+    addin_names = ["fit_model_residual", "fit_f_p_value", "fit_theta_used", "fit_alpha_used",
+                   "fit_reason_shown", *(f"fit_{n}" for n, *_ in fitting._RESULTS)]
+    depends_on_addin = {c for n in addin_names for c in tw._cells_of(wb, n)}
+    errors = {c: values[c] for c in formulas_ if tw._is_error(values[c])}
+    assert all(tw._is_error(values[c]) for c in udf if values[c] not in ("", None))
+    unexpected = {c: e for c, e in errors.items()
+                  if c not in udf and c not in meant and c not in depends_on_addin}
+    assert not unexpected
+    assert all(values[c] == "#N/A" for c in meant if values[c] is not None)
+
+
+@pytest.mark.parametrize("key", list(BAD_FIT_CASES))
+def test_libreoffice_fitting_bad_data_is_an_error_with_a_reason(books, lo, key):
+    # Bad data never gives a plausible number in the built-in column: #N/A, and the status
+    # line says why (the add-in column is #VALUE!/#NUM! with PEDTHROW_REASON's text).
+    wb = openpyxl.load_workbook(books[f"bad-{key}"])
+    values = lo[f"bad-{key}"]
+    _, words = BAD_FIT_CASES[key]
+    (status,) = _named(values, wb, "fit_status_native")
+    assert status.startswith("Not fitted") and words in status, status
+    for name in ("n", "f_eq", "se_f_eq", "mean_index", "sd_index"):
+        assert _named(values, wb, f"fit_{name}_native") == ["#N/A"], name
+
+
+def test_addin_refuses_the_bad_data_too(books):
+    # The same ranges as the sheet passes them (a column of 20 cells, blanks as None).
+    from pedthrow_xl.udfs import THROW_FIT
+
+    for key, (rows, _) in BAD_FIT_CASES.items():
+        rows = rows + [_BLANK] * (20 - len(rows))
+        got = THROW_FIT([[a] for a, _ in rows], [[b] for _, b in rows], "wrap", "km/h")
+        assert isinstance(got, str) and got in ("#VALUE!", "#NUM!"), key
+        assert got.reason, key
+
+
+# -- the speed range of the Reconstruction template ----------------------------------------
+@pytest.mark.parametrize("key", list(RANGE_CASES))
+def test_speed_range_in_case_units_equals_the_core(books, computed, key):
+    wb = openpyxl.load_workbook(books[f"range-{key}"])
+    values = computed[f"range-{key}"]
+    want = tw.expected_speed_range(RANGE_CASES[key])
+    got = _named(values, wb, "impact_speed_range")
+    assert all(tw._close(g, w, REL) for g, w in zip(got, want, strict=True)), (got, want)
+    assert _named(values, wb, "impact_speed_range_native") == ["#N/A"] * 3
+    # The header's percentiles and units are the add-in's.
+    from pedthrow_xl.udfs import SPEED_RANGE_HEADER
+
+    (_, first), = tw._cells_of(wb, "impact_speed_range")[:1]
+    ws = wb["Reconstruction"]
+    header = [values[("Reconstruction", f"{c}{ws[first].row - 1}")] for c in "BCD"]
+    case = RANGE_CASES[key]
+    assert [header] == SPEED_RANGE_HEADER(case.units, *case.percentiles)
+
+
+def test_speed_range_refuses_a_spread_outside_the_domain(books):
+    # The sheet's SPEED_RANGE call, with the arguments its cells hold (f_p ~ N(0.3, 0.2) puts
+    # 7 % below 0): #NUM! in all three cells, and the reason names f_p and the remedy.
+    from pedthrow_xl.udfs import SPEED_RANGE
+
+    wb = openpyxl.load_workbook(books["range-bad"])
+    ws = wb["Reconstruction"]
+    (_, first), = tw._cells_of(wb, "impact_speed_range")[:1]
+    assert ws[first].value.text.startswith("=SPEED_RANGE(range_throw,input_collision,")
+    ((_, f_p),) = tw._cells_of(wb, "input_spread_f_p")
+    assert ws[f_p].value == "N(0.3, 0.2)"
+    row = SPEED_RANGE(18.78, "wrap", "", "", "N(0.3, 0.2)", "", "", "", "", "", "", "km/h",
+                      2000.0, 1.0, None, 5.0, 95.0)
+    assert row[0] == ["#NUM!"] * 3
+    assert "f_p" in row[0][0].reason and "TruncatedNormal" in row[0][0].reason
+
+
+def test_speed_range_inputs_are_validated_with_notes(books):
+    wb = openpyxl.load_workbook(books["range-mph-fig6"])
+    ws = wb["Reconstruction"]
+    rules = {r.coord: dv for dv in ws.data_validations.dataValidation for r in dv.sqref.ranges}
+    for name in ("input_spread_throw", "input_spread_f_p", "input_samples", "input_seed",
+                 "input_spread_preset", "input_low_percentile", "input_high_percentile"):
+        ((_, c),) = tw._cells_of(wb, name)
+        assert ws[c].protection.locked is False and ws[c].comment.text, name
+        assert rules[c].showErrorMessage and rules[c].errorStyle == "stop", name
+    ((_, c),) = tw._cells_of(wb, "input_spread_preset")
+    assert rules[c].formula1 == '"fig6"'
+    text = " ".join(str(x.value) for row in ws.iter_rows() for x in row if x.value)
+    assert "No closed form for a Monte Carlo range" in text and "Fig 6 preset" in text
