@@ -122,6 +122,9 @@ def parse_spread(text: str, name: str, units: Units, center_si, *, value_given: 
                          ) from None
     if isinstance(dist, float):  # parse_distribution reads numbers; the sd form took them
         raise InputError(parameter, f"cannot read {text!r}")
+    if value_given and isinstance(center_si, pt.BilinearXL):
+        raise InputError(parameter, "give either --x-L-bilinear or a spread of x_L, not both "
+                         f"(got {text!r})")
     if value_given and not isinstance(center_si, pt.BilinearXL):
         center_user = units.from_si(float(center_si), kind)
         if not math.isclose(dist.nominal, center_user, rel_tol=1e-9, abs_tol=1e-12):
@@ -257,12 +260,16 @@ class RangeCase:
 def _range_error(exc: ValueError, units: Units, spread_names) -> InputError:
     """The core's message, attributed to the option it concerns."""
     message = str(exc)
+    si = (units.speed, units.length, units.mass) == ("m/s", "m", "kg")
+    if not si and "(got" in message:
+        message += " [the core's values are in SI: m/s, m, kg]"
     first = message.split(" ", 1)[0]
     if first in ("s_p", "throw") or message.startswith("the Monte Carlo sample"):
         if "minimum throw" in message:
-            return InputError("THROW/--spread", message)
+            return InputError("THROW/--spread" if "s_p" in spread_names else "THROW", message)
         if "tan|phi|" in message:
-            return InputError("--f-p/--phi/--spread", message)
+            spread = "/--spread" if {"f_p", "phi"} & set(spread_names) else ""
+            return InputError(f"--f-p/--phi{spread}", message)
     if first == "s_p" and "s_p" in spread_names:
         return InputError("--spread throw", message)
     if first in spread_names:
@@ -320,6 +327,19 @@ def compute_range(throw, *, units: Units, collision: str = "wrap", given=None, b
     if not dists:
         raise InputError("--spread", "no spread given: give e.g. --spread f_p=0.1 or "
                          "--preset fig6 (a range needs at least one uncertain input)")
+    if "s_p" not in dists:  # a fixed throw: say it in the user's units, as `speed` does
+        nominal = {**given_si, **{k: d.nominal for k, d in dists.items()}}
+        try:
+            s_min = pt.minimum_throw(collision=collision, **nominal)
+        except ValueError as exc:
+            raise _range_error(exc, units, set(dists)) from None
+        if s_p < s_min:
+            raise InputError(
+                "THROW",
+                f"must be at least the model's minimum throw for these parameters (at the "
+                f"spreads' central values), {units.from_si(s_min, 'length'):.4g} "
+                f"{units.length} (the drop at zero speed) (got {throw!r})",
+            )
     kwargs = {**given_si}
     for core_name, dist in dists.items():
         if core_name != "s_p":
