@@ -868,6 +868,7 @@ def test_render_command_prints_the_reconstruction_to_pdf_and_png(tmp_path):
     first = tmp_path / "pedthrow-reconstruction-1.png"
     assert pdf in printed and first in printed
     assert pdf.read_bytes().startswith(b"%PDF")
+    assert tmp_path / "pedthrow-fitting-1.png" in printed  # issue 6: the Fitting template
     png = first.read_bytes()
     assert png.startswith(b"\x89PNG")
     width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")

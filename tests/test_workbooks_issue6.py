@@ -9,11 +9,12 @@ values come from the core: ``pt.speed_range`` (same samples, seed, percentiles) 
 
 Tolerances. UDF cells against the core, 1e-9 relative (the issue's): the add-in calls the
 same core function on the same numbers, so anything above ~1e-12 would be a conversion
-error. The built-in f_eq of Eq 13 against the core, 1e-9 in ``formulas`` and 1e-14 in
-LibreOffice (15 digits written, as in test_workbooks.py): it is the same closed form
-c = sum(w s)/sum(w^2) summed in another order. The standard error and SD sum squares of
-residuals that are differences of ~10 m numbers: a few ulps of 10 m on a residual of ~1 m,
-hence 1e-12 relative for those in LibreOffice.
+error (measured worst 1.8e-16; the range: identical). The built-in Eq 13 figures against
+the UDF, 1e-9 in ``formulas`` (measured worst 1.5e-14, the mean residual: a mean of ~1 m
+differences of ~10 m throws). In LibreOffice, n and f_eq to 1e-14 (15 digits written, as in
+test_workbooks.py; measured 8.9e-16); its standard error and the mean and SD of the
+residuals to 1e-12 (differences of ~10 m throws, a few ulps of 10 m on ~1 m; measured worst
+4.4e-15). A 1e-6 change of the closed form (2 g -> 2.000001 g) fails six tests.
 """
 
 from __future__ import annotations

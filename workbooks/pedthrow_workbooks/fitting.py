@@ -21,6 +21,7 @@ import numpy as np
 import pedthrow as pt
 from openpyxl.chart import Reference, ScatterChart, Series
 from openpyxl.chart.marker import Marker
+from openpyxl.chart.shapes import GraphicalProperties
 from openpyxl.utils import get_column_letter
 from openpyxl.worksheet.formula import ArrayFormula
 from openpyxl.worksheet.pagebreak import Break
@@ -409,14 +410,14 @@ def build(book: Book, *, units: str = "km/h", collision: str = "wrap",
     r += 2
     notes = {
         "n": "Rows with a speed and a throw",
-        "f_p": "Fitted in throw, Eq 22; bounded (f_p bounds above)",
+        "f_p": "Fitted in throw, Eq 22, within the f_p bounds",
         "partner": "Fitted with f_p: θ for wrap, α for forward",
-        "A_model": "From the fitted parameters, x_L averaged (Table 2)",
+        "A_model": "Fitted parameters; x_L averaged (Table 2)",
         "f_eq": "Least squares in throw: sum(v^4) / (2 g sum(v^2 s))",
         "se_f_eq": "Delta method: sqrt(s^2 / sum w^2) / c^2",
         "mean_index": "Model minus measured (the paper's sign)",
         "A": "Unconstrained fit in speed (Table 3)",
-        "f_p_eq24": "(B - x_L)/h; not physical: the fit of B is doubtful",
+        "f_p_eq24": "(B - x_L)/h; not physical: B is doubtful",
     }
     for j, (key, (label_wrap, label_fwd), kind, fmt, eq, closed) in enumerate(_RESULTS, 1):
         ws[f"A{r}"] = label_wrap if label_wrap == label_fwd else (
@@ -517,6 +518,8 @@ def build(book: Book, *, units: str = "km/h", collision: str = "wrap",
     data = Series(Reference(ws, min_col=2, min_row=first, max_row=last),
                   Reference(ws, min_col=1, min_row=first, max_row=last), title="Test data")
     data.marker = Marker(symbol="circle", size=6)
+    data.marker.graphicalProperties = GraphicalProperties(solidFill="C00000")
+    data.marker.graphicalProperties.line.solidFill = "C00000"
     data.graphicalProperties.line.noFill = True
     chart.series.append(data)
     for col, title, colour in ((2, "Eq 13 at the fitted f_eq (built-in)", "548235"),
@@ -536,7 +539,7 @@ def build(book: Book, *, units: str = "km/h", collision: str = "wrap",
     _axis_font(chart)
     ws.add_chart(chart, f"A{chart_row}")
 
-    widths(ws, {"A": 36, "B": 14, "C": 14, "D": 14, "E": 14, "F": 30, "H": 14})
+    widths(ws, {"A": 36, "B": 14, "C": 14, "D": 14, "E": 14, "F": 46, "H": 14})
     protect(ws)
     print_setup(ws, f"A1:F{print_end}", landscape=False, title_rows=f"{data_section + 1}:"
                 f"{data_section + 1}")

@@ -671,8 +671,7 @@ def _range_section(book: Book, ws, r: int, case: ReconstructionCase) -> int:
     validate(ws, f"B{r}", kind="list", formula1='"' + ",".join(pt.SPREAD_PRESETS) + '"',
              title="Spread preset", message="fig6 (the paper's Fig 6 spreads) or blank.")
     ws[f"D{r}"] = "-"
-    ws[f"F{r}"] = ("Fig 6 preset: 'fig6' = f_p ~ N(0.80, 0.20), θ ~ N(4.21, 0.80) deg, for "
-                   "those two where blank")
+    ws[f"F{r}"] = "Fig 6 preset 'fig6': f_p ~ N(0.80, 0.20), θ ~ N(4.21, 0.80) deg"
     ws[f"F{r}"].font = NOTE
     r += 2
 
@@ -681,6 +680,7 @@ def _range_section(book: Book, ws, r: int, case: ReconstructionCase) -> int:
                       ("C", '="median ["&speed_unit&"]"'),
                       ("D", '="high "&input_high_percentile&" % ["&speed_unit&"]"')):
         formula_cell(ws, f"{col}{r}", text)
+    ws.row_dimensions[r].height = 30
     r += 1
     args = ",".join(["range_throw", "input_collision", *(used[k] for k in _RANGE_ORDER),
                      "input_units", "input_samples", "input_seed", "input_spread_preset",
@@ -764,9 +764,8 @@ ABOUT_ROWS = [
      "Searle & Searle (1983), SAE 831622"),
     ("throw_at_speed", "Throw at the reconstructed speed (round trip)", "Eqs 1-10"),
     ("minimum_throw", "Shortest throw with a speed (v_c0 = 0)", "Eqs 1-10"),
-    ("impact_speed_range", "Monte Carlo range of the impact speed (low, median, high "
-     "percentile) for the spreads given", "Eqs 1-10 inverted exactly for each draw (add-in "
-     "only: no closed form)"),
+    ("impact_speed_range", "Monte Carlo speed range (low, median, high)",
+     "Eqs 1-10 inverted exactly for each draw (add-in only: no closed form)"),
     ("trial_*", "Forward model at a trial speed, every intermediate",
      "Eqs 2-3 (v_p0), 5 (t_R), 4 (R), 6-7 (v_pRx, v_pRy), 8-9 (v'_pRx), 10 (s), 1 (s_p)"),
 ]
