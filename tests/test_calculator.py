@@ -296,8 +296,8 @@ def test_png_without_matplotlib_is_exit_2(capsys, tmp_path, monkeypatch):
 # ------------------------------------------------------------------ help
 
 
-@pytest.mark.parametrize("command", ["speed", "throw", "feq", "hill-fp", "rest-gap", "table",
-                                     "workbooks", "window"])
+@pytest.mark.parametrize("command", ["speed", "throw", "range", "fit", "feq", "hill-fp",
+                                     "rest-gap", "table", "workbooks", "window"])
 def test_help_has_an_example_per_command(capsys, command):
     with pytest.raises(SystemExit) as exit_:
         cli.main([command, "--help"])
@@ -310,8 +310,8 @@ def test_top_level_help_lists_every_command(capsys):
     with pytest.raises(SystemExit):
         cli.main(["--help"])
     out = capsys.readouterr().out
-    for command in ("speed", "throw", "feq", "hill-fp", "rest-gap", "table", "workbooks",
-                    "window"):
+    for command in ("speed", "throw", "range", "fit", "feq", "hill-fp", "rest-gap", "table",
+                    "workbooks", "window"):
         assert f"pedthrow {command}" in out
 
 

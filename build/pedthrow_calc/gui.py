@@ -112,6 +112,9 @@ class CalculatorWindow:
         ttk.Label(buttons, textvariable=self.saved_var).pack(side="left", padx=8)
         self.entries["throw"].focus_set()
         self.refresh()
+        # The range needs scipy.special (0.3-0.5 s to import in the frozen build): load it
+        # while the user reads the window, not on the first keystroke.
+        root.after(50, _preload_range)
 
     # -- events -------------------------------------------------------------------------
     def _edited(self, name: str) -> None:
@@ -194,6 +197,10 @@ class CalculatorWindow:
         self.figure_button.state(["!disabled"] if result.ok else ["disabled"])
         self.result = result
         return result
+
+
+def _preload_range() -> None:
+    import pedthrow.uncertainty  # noqa: F401 - imported for its side effect only
 
 
 def run(units: str = "km/h") -> int:
