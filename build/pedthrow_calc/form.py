@@ -42,8 +42,10 @@ WINDOW_PARAMETERS = tuple(p for p in MODEL_PARAMETERS if p.name != "g")
 FIELDS = ("throw",) + tuple(p.name for p in WINDOW_PARAMETERS)
 
 WINDOW_SAMPLES = 20_000
-"""Draws of the window's speed range: an update within about 30 ms here (README), and the
-5th/95th percentiles within about 0.2 % of the speed of a 10^6-draw run for the Fig 6 sds."""
+"""Draws of the window's speed range: an update within about 30 ms here (README). For the
+Fig 6 sds around the 18.78 m wrap case, the 5th percentile is within 0.35 % (1 sd over 40
+seeds; 0.15 km/h) and the 95th within 0.1 % of a 2*10^6-draw run; ``pedthrow range`` (10^5
+draws by default) is the one for a report."""
 WINDOW_SEED = DEFAULT_SEED
 FIG6_SDS = {"f_p": "0.20", "theta": "0.80"}
 """The spread fields' initial text: the standard deviations of the paper's Fig 6 (f_p ~
