@@ -56,8 +56,9 @@ __all__ = [
 ]
 
 DEFAULT_SAMPLES = 100_000
-"""Samples of ``pedthrow range``: the 5th/95th percentiles to about 0.1 % of the speed for
-the Fig 6 spreads (the core's estimate), in about 0.1 s here."""
+"""Samples of ``pedthrow range``. For the Fig 6 spreads and an 18.78 m throw the 5th
+percentile is within 0.11 % and the 95th within 0.04 % of a 4*10^6-draw run (1 sd over 20
+seeds), and the draws take 0.03 s in-process here (README)."""
 DEFAULT_SEED = 1
 """Seed of ``pedthrow range`` when --seed is not given: fixed, so that a report can be
 reproduced by anyone with the same command (the add-in's SPEED_RANGE uses the same)."""
