@@ -541,8 +541,7 @@ def build(book: Book, *, units: str = "km/h", collision: str = "wrap",
 
     widths(ws, {"A": 36, "B": 14, "C": 14, "D": 14, "E": 14, "F": 46, "H": 14})
     protect(ws)
-    print_setup(ws, f"A1:F{print_end}", landscape=False, title_rows=f"{data_section + 1}:"
-                f"{data_section + 1}")
+    print_setup(ws, f"A1:F{print_end}", landscape=False)
     ws.row_breaks.append(Break(id=data_section - 1))
 
 
