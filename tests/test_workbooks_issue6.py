@@ -66,6 +66,12 @@ BAD_FIT_CASES = {
     "one-point": (_EXAMPLE[:1], "fewer test points than fitted parameters"),
     "negative": (_EXAMPLE[:4] + [(50.0, -3.0)], "negative"),
     "empty": ([], "no test data"),
+    # Settings THROW_FIT refuses for good data: the built-in column refuses them too.
+    "theta-given-for-wrap": (_EXAMPLE[:4], "wrap fits θ", {"fixed": {"theta": 5.0}}),
+    "bounds-crossed": (_EXAMPLE[:4], "lower bound of f_p", {"fixed": {"f_p_min": 0.8,
+                                                                      "f_p_max": 0.7}}),
+    # typed by the user into the generated sheet
+    "units-misspelt": (_EXAMPLE[:4], "units system", {"edit": {"input_units": "kmh"}}),
 }
 RANGE_CASES = {
     # mph/ft: the throw's own spread and h's spread in ft, the Fig 6 preset for f_p and theta.
@@ -114,9 +120,17 @@ def books(tmp_path_factory):
     for key, case in FIT_CASES.items():
         out[f"fit-{key}"] = d / f"fit-{key}.xlsx"
         fitting.write(out[f"fit-{key}"], **case)
-    for key, (rows, _) in BAD_FIT_CASES.items():
+    for key, (rows, _, *settings) in BAD_FIT_CASES.items():
         out[f"bad-{key}"] = d / f"bad-{key}.xlsx"
-        fitting.write(out[f"bad-{key}"], rows=rows, paste_rows=20)
+        settings = dict((settings or [{}])[0])
+        edit = settings.pop("edit", {})
+        fitting.write(out[f"bad-{key}"], rows=rows, paste_rows=20, **settings)
+        if edit:
+            wb = openpyxl.load_workbook(out[f"bad-{key}"])
+            for name, value in edit.items():
+                ((sheet, cell),) = tw._cells_of(wb, name)
+                wb[sheet][cell] = value
+            wb.save(out[f"bad-{key}"])
     for key, case in RANGE_CASES.items():
         out[f"range-{key}"] = d / f"range-{key}.xlsx"
         reconstruction.write(out[f"range-{key}"], case)
@@ -358,7 +372,7 @@ def test_libreoffice_fitting_bad_data_is_an_error_with_a_reason(books, lo, key):
     # line says why (the add-in column is #VALUE!/#NUM! with PEDTHROW_REASON's text).
     wb = openpyxl.load_workbook(books[f"bad-{key}"])
     values = lo[f"bad-{key}"]
-    _, words = BAD_FIT_CASES[key]
+    _, words, *_ = BAD_FIT_CASES[key]
     (status,) = _named(values, wb, "fit_status_native")
     assert status.startswith("Not fitted") and words in status, status
     for name in ("n", "f_eq", "se_f_eq", "mean_index", "sd_index"):
@@ -369,9 +383,14 @@ def test_addin_refuses_the_bad_data_too(books):
     # The same ranges as the sheet passes them (a column of 20 cells, blanks as None).
     from pedthrow_xl.udfs import THROW_FIT
 
-    for key, (rows, _) in BAD_FIT_CASES.items():
+    for key, (rows, _, *settings) in BAD_FIT_CASES.items():
         rows = rows + [_BLANK] * (20 - len(rows))
-        got = THROW_FIT([[a] for a, _ in rows], [[b] for _, b in rows], "wrap", "km/h")
+        settings = (settings or [{}])[0]
+        fixed = settings.get("fixed", {})
+        got = THROW_FIT([[a] for a, _ in rows], [[b] for _, b in rows], "wrap",
+                        settings.get("edit", {}).get("input_units", "km/h"),
+                        fixed.get("theta"), None, None, None,
+                        None, None, None, fixed.get("f_p_min"), fixed.get("f_p_max"))
         assert isinstance(got, str) and got in ("#VALUE!", "#NUM!"), key
         assert got.reason, key
 

@@ -326,8 +326,8 @@ def build(book: Book, *, units: str = "km/h", collision: str = "wrap",
         ("data_negative", "Negative values",
          '=COUNTIF(fit_speeds,"<0")+COUNTIF(fit_throws,"<0")', ""),
         ("fit_status_native", "Status of the data (built-in)", "=" + _status_formula(), ""),
-        ("data_ok", "Data fit to use?", '=IFERROR(AND(ISNUMBER(speed_factor),'
-         'ISLOGICAL(is_wrap),LEFT(fit_status_native,2)="OK"),FALSE)', ""),
+        ("data_ok", "Data fit to use?", '=IFERROR(LEFT(fit_status_native,2)="OK",FALSE)',
+         ""),
         ("sum_v4_si", "sum v^4 [m^4/s^4]", f"=SUMPRODUCT({v_si}^4)", "Eq 13 fit"),
         ("sum_v2s_si", "sum v^2 s [m^3/s^2]", f"=SUMPRODUCT({v_si}^2*{s_si})", "Eq 13 fit"),
         ("feq_ok", "Eq 13 fit determined?", "=IF(data_ok,AND(sum_v4_si>0,sum_v2s_si>0),"
@@ -551,6 +551,15 @@ def _col(key: str) -> int:
 
 
 _STATUS = [
+    ("NOT(ISNUMBER(speed_factor))", "the units system must be m/s, km/h or mph."),
+    ("NOT(ISLOGICAL(is_wrap))", "the collision type must be wrap or forward."),
+    ("AND(is_wrap,NOT(ISBLANK(input_theta)))", "wrap fits θ: leave its fixed value blank "
+     "(as THROW_FIT refuses it)."),
+    ("AND(NOT(is_wrap),NOT(ISBLANK(input_alpha)))", "forward projection fits α: leave its "
+     "fixed value blank (as THROW_FIT refuses it)."),
+    (f"IF(ISBLANK(input_f_p_min),{F_P_BOUNDS[0]!r},input_f_p_min)>="
+     f"IF(ISBLANK(input_f_p_max),{F_P_BOUNDS[1]!r},input_f_p_max)",
+     "the lower bound of f_p must be below the upper."),
     ("data_filled=0", "no test data: paste (speed, throw) pairs into columns A-B."),
     ("data_filled>data_numbers", "a data cell holds text (or an error) where a number belongs."),
     ("COUNT(fit_speeds)<>COUNT(fit_throws)", "a row has a speed or a throw but not both: give "
@@ -563,6 +572,8 @@ _STATUS = [
 
 
 def _status_formula() -> str:
+    """Nested IF: the first reason why the data cannot be fitted, or OK. Each condition is
+    reached only when the ones before are FALSE (is_wrap is then TRUE or FALSE)."""
     formula = '"OK: "&COUNT(fit_speeds)&" test points"'
     for condition, reason in reversed(_STATUS):
         formula = f'IF({condition},"Not fitted: {reason}",{formula})'
