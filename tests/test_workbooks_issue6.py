@@ -444,3 +444,32 @@ def test_speed_range_inputs_are_validated_with_notes(books):
     assert rules[c].formula1 == '"fig6"'
     text = " ".join(str(x.value) for row in ws.iter_rows() for x in row if x.value)
     assert "No closed form for a Monte Carlo range" in text and "Fig 6 preset" in text
+
+
+def test_speed_range_validations_accept_spreads_and_refuse_the_rest(books):
+    # Evaluated as Excel evaluates a custom validation when a value is typed (test_workbooks'
+    # method): the text forms and numbers pass, other text and out-of-range settings do not.
+    import formulas
+
+    wb = openpyxl.load_workbook(books["range-mph-fig6"])
+    ws = wb["Reconstruction"]
+    rules = {r.coord: dv for dv in ws.data_validations.dataValidation for r in dv.sqref.ranges}
+    cases = {
+        "input_spread_f_p": (["N(0.8, 0.2)", " U(0.7,0.8) ", "TN(0.8, 0.2, 0.5, 1)", 0.74],
+                             ["0.8 +- 0.2", "N(0.8, 0.2", "abc"]),
+        "input_samples": ([1000.0, 50000.0, 1e6], [999.0, 1e6 + 1, 2500.5, "many"]),
+        "input_seed": ([0.0, 7.0], [-1.0, 1.5]),
+        "input_low_percentile": ([0.0, 5.0], [50.0, -1.0]),
+        "input_high_percentile": ([95.0, 100.0], [50.0, 101.0]),
+    }
+    for name, (accepted, refused) in cases.items():
+        ((_, coord),) = tw._cells_of(wb, name)
+        check = formulas.Parser().ast("=" + rules[coord].formula1)[1].compile()
+        assert list(check.inputs) == [coord], name
+
+        def verdict(value, check=check):
+            return bool(np.asarray(check(value)).ravel()[0] is True
+                        or np.asarray(check(value)).ravel()[0] is np.True_)
+
+        assert all(verdict(v) for v in accepted), (name, accepted)
+        assert not any(verdict(v) for v in refused), (name, refused)
