@@ -377,7 +377,7 @@ def _check_values(values, wb, gen: Generated, names, rel, *, native: bool):
 
 
 # -- structure (openpyxl) ----------------------------------------------------------------
-def test_write_workbooks_writes_the_four_templates(tmp_path):
+def test_write_workbooks_writes_every_template(tmp_path):
     paths = write_workbooks(tmp_path / "new")
     assert [p.name for p in paths] == list(TEMPLATES)
     for path in paths:

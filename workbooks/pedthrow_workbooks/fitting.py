@@ -25,7 +25,6 @@ from openpyxl.chart.shapes import GraphicalProperties
 from openpyxl.utils import get_column_letter
 from openpyxl.worksheet.formula import ArrayFormula
 from openpyxl.worksheet.pagebreak import Break
-from pedthrow_xl.udfs import throw_fit_columns
 
 from . import native
 from ._book import (
@@ -156,13 +155,27 @@ def _header_label_expr(key: str, kind: str) -> str:
     return f'"{key} ["&{unit}&"]"' if unit else f'"{key}"'
 
 
+def _summary_keys(collision: str) -> list[str]:
+    """The keys of ``fit_test_data(...).summary()`` for ``collision``, in its order (the
+    fitted pair from the core; the tests check them against the add-in's header)."""
+    head = []
+    for name in pt.DEFAULT_FITTED[collision]:
+        head += [name, f"se_{name}", f"{name}_at_bound"]
+    return ["n", *head, *(key for key, *_ in _RESULTS[7:])]
+
+
+if any(pt.DEFAULT_FITTED[c] != ("f_p", p) for c, p in (("wrap", "theta"),
+                                                        ("forward", "alpha"))):
+    raise RuntimeError("the core fits another pair than the Fitting sheet's rows name")
+
+
 def _header_exprs() -> list[str]:
-    wrap, forward = throw_fit_columns("wrap"), throw_fit_columns("forward")
+    """THROW_FIT_HEADER's 23 texts in built-in formulas (the fitted pair by is_wrap)."""
     out = []
-    for (kw, kind_w), (kf, kind_f) in zip(wrap, forward, strict=True):
-        a = '"theta [deg]"' if kw == "theta" else (
-            '"se_theta [deg]"' if kw == "se_theta" else _header_label_expr(kw, kind_w))
-        b = _header_label_expr(kf, kind_f)
+    for kw, kf, (_, _, kind, *_rest) in zip(_summary_keys("wrap"), _summary_keys("forward"),
+                                            _RESULTS, strict=True):
+        a = f'"{kw} [deg]"' if kw in ("theta", "se_theta") else _header_label_expr(kw, kind)
+        b = f'"{kf} [deg]"' if kf in ("theta", "se_theta") else _header_label_expr(kf, kind)
         out.append(a if a == b else f"IF(is_wrap,{a},{b})")
     return out
 
