@@ -9,8 +9,7 @@ from pathlib import Path
 from PyInstaller.utils.hooks import collect_submodules
 
 ROOT = Path(SPECPATH).resolve().parent  # the repository (this file is in build/)
-# for collect_submodules
-sys.path[:0] = [str(ROOT / "core"), str(ROOT / "workbooks"), str(ROOT / "addin")]
+sys.path[:0] = [str(ROOT / "core"), str(ROOT / "workbooks")]  # for collect_submodules
 ONEFILE = os.environ.get("PEDTHROW_ONEFILE") == "1"
 WITH_FIGURE = os.environ.get("PEDTHROW_NO_FIGURE") != "1"
 
@@ -19,8 +18,9 @@ excludes = [
     # scipy stays in: `range` and `fit` need scipy.special and scipy.optimize (the core
     # imports pedthrow.uncertainty/pedthrow.fitting lazily, on first use).
     "scipy.io", "scipy.datasets", "scipy.misc",
-    "pytest", "_pytest", "hypothesis", "formulas", "pandas",
+    "pytest", "_pytest", "hypothesis", "xlwings", "formulas", "pandas",
     "IPython", "jedi", "setuptools", "pip", "PyInstaller", "docutils", "sphinx",
+    "pedthrow_xl",
     # matplotlib backends and GUI toolkits the Agg figure does not use
     "PyQt5", "PyQt6", "PySide2", "PySide6", "gi", "wx",
     "matplotlib.backends.backend_qtagg", "matplotlib.backends.backend_qt5agg",
@@ -33,8 +33,6 @@ excludes = [
     "tkinter.test", "lib2to3", "pydoc_data",
 ]
 # The workbooks generator (openpyxl) is imported lazily by `pedthrow workbooks`: collect it.
-# It imports pedthrow_xl.udfs (THROW_FIT's column list, issue 6), and that imports xlwings:
-# both are bundled (about +16 MB, nothing at start-up: only `pedthrow workbooks` loads them).
 hiddenimports = ["pedthrow_calc.cli", "pedthrow_calc.gui", "pedthrow_calc.form",
                  "pedthrow_calc.analysis"]
 # pedthrow/__init__.py imports these through importlib (PEP 562 __getattr__), which
@@ -48,8 +46,7 @@ else:
 
 a = Analysis(
     [str(ROOT / "build" / "pedthrow_calc" / "__main__.py")],
-    pathex=[str(ROOT / "core"), str(ROOT / "build"), str(ROOT / "workbooks"),
-            str(ROOT / "addin")],
+    pathex=[str(ROOT / "core"), str(ROOT / "build"), str(ROOT / "workbooks")],
     hiddenimports=hiddenimports,
     excludes=excludes,
     noarchive=False,
