@@ -96,7 +96,7 @@ def main() -> int:
 
     def brentq_loop():
         for target in s[:k]:
-            brentq(lambda x, t=target: pt.throw_distance(x, **p) - t, 0.0, 200.0, xtol=1e-12)
+            brentq(lambda x, t=target: pt.throw_distance(x, **p) - t, 0.0, pt.V_MAX, xtol=1e-12)
 
     t_brentq = median_time(brentq_loop, repeat=3) * n_inv / k
     print(f"  per-element brentq loop, scaled from {k} throws   {t_brentq * 1e3:8.0f} ms"

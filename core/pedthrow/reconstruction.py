@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _kernel
-from ._validation import SPEED_VALID, Checks, finite, scalar_or_array, speed_range_ok
+from ._validation import SPEED_VALID, Checks, Report, finite, scalar_or_array, speed_range_ok
 from .parameters import V_MAX, resolve_parameters
 from .throw import (
     _HARMLESS,
@@ -231,7 +231,7 @@ def vehicle_speed(
     if fast is not None:
         v = _solve_scalar(float(s_p), fast)
         if v is not None:
-            return v
+            return Report(v, np.array("")) if errors == "report" else v
     p = resolve_parameters(collision, **given)
     checks = Checks(errors)
     checks.require("s_p", s_p, finite, "a finite throw distance in m")

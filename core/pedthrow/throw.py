@@ -52,6 +52,7 @@ from . import _kernel
 from ._validation import (
     SPEED_VALID,
     Checks,
+    Report,
     finite_nonneg,
     finite_pos,
     open_angle,
@@ -164,7 +165,7 @@ def _scalar_fast(value, collision, errors, given):
     """The resolved parameters when a call is all-scalar and inside the domain, else None.
 
     Such calls skip the per-element machinery (Excel calls cell by cell)."""
-    if errors != "raise" and errors != "nan" or not _kernel.all_scalar(value):
+    if errors not in ("raise", "nan", "report") or not _kernel.all_scalar(value):
         return None
     x = float(value)
     if not np.isfinite(x):
@@ -352,8 +353,9 @@ def throw_distance(
                  x_L=x_L, g=g)
     fast = _scalar_fast(v_c0, collision, errors, given)
     if fast is not None and 0 <= v_c0 <= V_MAX:
-        return _kernel.evaluate(float(v_c0), _kernel.constants(fast, _kernel.SCALAR),
-                                _kernel.SCALAR)
+        value = _kernel.evaluate(float(v_c0), _kernel.constants(fast, _kernel.SCALAR),
+                                 _kernel.SCALAR)
+        return Report(value, np.array("")) if errors == "report" else value
     p, checks = _prepare(v_c0, collision, errors, given)
     v = np.asarray(v_c0, dtype=float)
     shape = _shape(v, p)
