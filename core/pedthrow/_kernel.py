@@ -187,9 +187,7 @@ def evaluate_newton(v, c: SimpleNamespace):
     along = v_p0 * c.cs
     g_t = c.g_sp * t_R
     v_pRx = along - g_t
-    redo = ~(v_pRx >= 0)
-    if not np.all(np.asarray(c.sn) >= 0) or not np.all(np.asarray(c.h) > 0):
-        redo |= True
+    redo = ~(v_pRx >= 0) | ~(c.sn >= 0) | ~(c.h > 0)  # elementwise: only those are redone
     redo = redo if redo.any() else None
     R = along - 0.5 * g_t
     R *= t_R
