@@ -167,9 +167,12 @@ def scalar_or_array(x: np.ndarray) -> Any:
     return x
 
 
-def finish_elementwise(checks: Checks, value: Any) -> Any:
-    """``checks.finish`` for an elementwise result, 0-d results as Python floats."""
+def finish_elementwise(checks: Checks, value: Any, shape: tuple[int, ...] | None = None) -> Any:
+    """``checks.finish`` for an elementwise result (broadcast to ``shape`` when given), 0-d
+    results as Python floats."""
     value = np.asarray(value, float)
+    if shape is not None:
+        value = np.broadcast_to(value, shape)
     out = checks.finish(value, value.shape)
     if isinstance(out, tuple):
         return type(out)(scalar_or_array(np.asarray(out[0])), out[1])

@@ -33,7 +33,15 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _kernel
-from ._validation import SPEED_VALID, Checks, Report, finite, scalar_or_array, speed_range_ok
+from ._validation import (
+    SPEED_VALID,
+    Checks,
+    Report,
+    finish_elementwise,
+    finite,
+    scalar_or_array,
+    speed_range_ok,
+)
 from .parameters import V_MAX, resolve_parameters
 from .throw import (
     _HARMLESS,
@@ -153,14 +161,7 @@ def eq17_speed(s_p, A, B, *, errors: str = "raise"):
             s,
         )
         value = np.asarray(A, float) * np.sqrt(np.maximum(s - b, 0.0))
-    shape = np.shape(value)
-    return _scalarize(checks.finish(value, shape))
-
-
-def _scalarize(result):
-    if isinstance(result, tuple):
-        return type(result)(scalar_or_array(np.asarray(result[0])), result[1])
-    return scalar_or_array(np.asarray(result))
+    return finish_elementwise(checks, value)
 
 
 def _guess(S, c: SimpleNamespace):
@@ -282,7 +283,7 @@ def vehicle_speed(
         S = np.where(long, s_min, S)
 
     v = _solve(S, consts, scalar, s_min, shape)
-    return _scalarize(checks.finish(v, shape))
+    return finish_elementwise(checks, v, shape)
 
 
 def _solve(S, consts, scalar, s_min, shape):
@@ -413,7 +414,7 @@ def _solve_scalar(S: float, p: dict) -> float | None:
         return 0.0
     if S < s_min or S > _kernel.evaluate(V_MAX, c, xp):
         return None  # the array path says why
-    v = _scalar_guess(S, p)
+    v = _scalar_guess(S, c)
     x_L = p["x_L"]
     corners = (x_L.v1, x_L.v2) if isinstance(x_L, BilinearXL) else ()
     lo, hi = 0.0, float("inf")
@@ -442,18 +443,15 @@ def _solve_scalar(S: float, p: dict) -> float | None:
     return v
 
 
-def _scalar_guess(S: float, p: dict) -> float:
-    """:func:`_grade_adjusted_guess` for one throw, in floats."""
-    phi, th = math.radians(float(p["phi"])), math.radians(float(p["theta"]))
-    f = float(p["f_p"]) * math.cos(phi) + math.sin(phi)
-    g = float(p["g"]) * math.cos(phi)
-    m_c, m_p = float(p["m_c"]), float(p["m_p"])
-    A_p2 = 2 * f * g / (f * f * math.sin(th) ** 2 + f * math.sin(2 * th) + math.cos(th) ** 2)
-    A = math.sqrt(A_p2) * (m_c + m_p) / (float(p["alpha"]) * m_c)
-    rest = S - f * float(p["h"])
-    x_L = p["x_L"]
+def _scalar_guess(S: float, c: SimpleNamespace) -> float:
+    """:func:`_guess` for one throw, from the kernel's float constants."""
+    f = c.two_g_forward / (2.0 * c.g)  # f_p cos(phi) + sin(phi)
+    A_p2 = 2.0 * f * c.g_cp / (f * f * c.sn * c.sn + 2.0 * f * c.sn * c.cs + c.cs * c.cs)
+    A = math.sqrt(A_p2) / c.k  # Eq 18
+    rest = S - f * c.h
+    x_L = c.x_L
     if not isinstance(x_L, BilinearXL):
-        return A * math.sqrt(max(rest - float(x_L), 0.0))
+        return A * math.sqrt(max(rest - x_L, 0.0))
     v_lo = A * math.sqrt(max(rest - x_L.x1, 0.0))
     if v_lo <= x_L.v1:
         return v_lo

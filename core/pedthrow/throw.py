@@ -53,6 +53,7 @@ from ._validation import (
     SPEED_VALID,
     Checks,
     Report,
+    finish_elementwise,
     finite_nonneg,
     finite_pos,
     open_angle,
@@ -366,14 +367,7 @@ def throw_distance(
             return checks.finish(fast, shape)
     safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
     comps, _ = _flight_and_slide(safe_v, _safe_parameters(p, checks, shape))
-    return _finish(checks, comps["s_p"], shape)
-
-
-def _finish(checks: Checks, value, shape):
-    result = checks.finish(np.broadcast_to(value, shape), shape)
-    if isinstance(result, tuple):
-        return type(result)(scalar_or_array(result[0]), result[1])
-    return scalar_or_array(np.array(result) if result.ndim else result)
+    return finish_elementwise(checks, comps["s_p"], shape)
 
 
 def throw_components(
