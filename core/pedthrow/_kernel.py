@@ -187,7 +187,8 @@ def evaluate_newton(v, c: SimpleNamespace):
     along = v_p0 * c.cs
     g_t = c.g_sp * t_R
     v_pRx = along - g_t
-    redo = ~(v_pRx >= 0) | ~(c.sn >= 0) | ~(c.h > 0)  # elementwise: only those are redone
+    # elementwise: only those are redone (np.asarray: ~ on a Python bool is integer negation)
+    redo = ~((v_pRx >= 0) & (np.asarray(c.sn) >= 0) & (np.asarray(c.h) > 0))
     redo = redo if redo.any() else None
     R = along - 0.5 * g_t
     R *= t_R
