@@ -36,13 +36,18 @@ excludes = [
     "pedthrow_xl",
     # the standard library's network, process-pool and debugging parts: no command uses
     # them (hashlib falls back to its built-in md5/sha256, the same digests, without
-    # OpenSSL; matplotlib imports certifi only to fetch URLs). ssl stays: fpdf2's image
-    # parser imports urllib.request's HTTPSHandler, which exists only with ssl, and its signing
-    # module unittest.mock, which imports asyncio.
+    # OpenSSL; matplotlib imports certifi only to fetch URLs). Nor TLS: ssl and OpenSSL
+    # (5 MB) are left out; fpdf2 subclasses https classes at import, which the report's
+    # layout gives it as classes that refuse to connect (pedthrow_calc.layout._https_refused).
+    # asyncio stays: fpdf2's signing module imports unittest.mock, which imports it.
+    "ssl", "_ssl",
     "_hashlib", "certifi", "multiprocessing", "xmlrpc",
     # fpdf2 imports cryptography only to encrypt a PDF (inside try/except ImportError); the
     # report is never encrypted, and the package is 14 MB of the folder
     "cryptography",
+    # charset_normalizer (a compiled 0.4 MB) comes with a hook; nothing the calculator runs
+    # imports it
+    "charset_normalizer",
     "http.server", "ftplib", "webbrowser", "pdb", "doctest", "readline",
     # matplotlib backends and GUI toolkits the calculator does not use (it uses Agg for
     # PNG, pdf for the report, tkagg for the window), and its C parts for contours and
@@ -91,6 +96,9 @@ MPL_DATA_UNUSED = (
     "matplotlib/mpl-data/fonts/pdfcorefonts/",
     "matplotlib/mpl-data/fonts/ttf/DejaVuSerif",
     "matplotlib/mpl-data/fonts/ttf/DejaVuSansMono",
+    # the toolbar's and the window manager's icons: the window draws on a bare
+    # FigureCanvasTkAgg, with no toolbar and no matplotlib window
+    "matplotlib/mpl-data/images/",
 )
 
 # matplotlib's font cache. PyInstaller's run-time hook points MPLCONFIGDIR at a new temporary
@@ -155,38 +163,63 @@ a = Analysis(
 )
 if not ONEFILE:  # PyInstaller's temporary MPLCONFIGDIR would replace the kept cache
     a.scripts = [entry for entry in a.scripts if entry[0] != "pyi_rth_mplconfig"]
+# Tcl's and Tk's data the window never reads: the month and day names of Tcl's `clock
+# format -locale` (Tk's own message catalogues, in _tk_data/msgs, stay) and Tk's demo images.
+# Tcl's encodings all stay: one of them is the system encoding on a Japanese, Chinese or
+# Korean Windows or legacy Unix locale.
+TK_DATA_UNUSED = ("_tcl_data/msgs/", "_tk_data/images/")
 a.datas = [entry for entry in a.datas
-           if not entry[0].replace(os.sep, "/").startswith(MPL_DATA_UNUSED)]
+           if not entry[0].replace(os.sep, "/").startswith(MPL_DATA_UNUSED + TK_DATA_UNUSED)]
 a.datas += [(str(dest), str(src), "DATA") for src, dest in REPORT_DATAS]
 
 
-def _without_debug_info(binaries):
-    """The binaries with their debug sections removed (``strip --strip-debug`` on a copy in
-    build/work/stripped/), where a binary carries them: this Python's own libpython and
-    extension modules (built from source: 75 % of their bytes are debug information),
-    kiwisolver's, fontTools' and Pillow's. Code, symbols and load layout stay: what runs is
-    the same. Elsewhere than on Linux, or without binutils: unchanged. (A full ``strip`` of
-    the libraries that a wheel's repair tool relinked can break their layout; these keep
-    their symbols, and tests/test_binary.py loads every one through the commands that use
-    it.)"""
+def _load_layout_kept(path):
+    """Whether every loadable segment of the ELF file at `path` keeps its file offset and
+    its address congruent modulo the page size, as the dynamic loader requires."""
+    import subprocess
+
+    headers = subprocess.run(["readelf", "-l", "-W", path], capture_output=True,
+                             text=True).stdout
+    loads = [line.split() for line in headers.splitlines() if line.split()[:1] == ["LOAD"]]
+    return bool(loads) and all((int(f[2], 16) - int(f[1], 16)) % 4096 == 0 for f in loads)
+
+
+def _stripped(binaries):
+    """The binaries without the symbols and debug sections nothing loads them for
+    (``strip --strip-unneeded`` on a copy in build/work/stripped/): what the dynamic loader
+    and the code use (code, data, the dynamic symbol table) stays, so what runs is the same.
+    This Python's libpython and extension modules lose their debug information (built from
+    source, 75 % of their bytes), the wheels' libraries their static symbol tables.
+    Libraries that a wheel's repair tool relinked (patchelf: numpy's and scipy's OpenBLAS
+    and libgfortran) can come out of ``strip`` with segments the loader refuses ("ELF load
+    command address/offset not page-aligned"): every stripped copy is checked for that, and
+    a copy that fails it is not used (the original is). Elsewhere than on Linux, or without
+    binutils: unchanged. tests/test_binary.py loads every library through the commands that
+    use it."""
     import shutil
     import subprocess
 
     if not sys.platform.startswith("linux") or not (shutil.which("strip")
                                                      and shutil.which("readelf")):
         return binaries
-    out = ROOT / "build" / "work" / "stripped"
+    out = ROOT / "build" / "work" / "strip"
     done = []
     for dest, src, kind in binaries:
-        sections = subprocess.run(["readelf", "-S", "-W", src], capture_output=True,
-                                  text=True).stdout
-        if ".debug_info" not in sections:
+        target = out / dest
+        if kind not in ("BINARY", "EXTENSION"):
             done.append((dest, src, kind))
             continue
-        target = out / dest
-        target.parent.mkdir(parents=True, exist_ok=True)
         if not target.exists() or target.stat().st_mtime < os.stat(src).st_mtime:
-            subprocess.run(["strip", "--strip-debug", "-o", str(target), src], check=True)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            partial = target.with_name(target.name + ".partial")
+            result = subprocess.run(["strip", "--strip-unneeded", "-o", str(partial), src],
+                                    capture_output=True)
+            if (result.returncode == 0 and _load_layout_kept(str(partial))
+                    and partial.stat().st_size < os.stat(src).st_size):
+                os.replace(partial, target)
+            else:  # not an ELF file strip can read, or one it would break: kept as it is
+                partial.unlink(missing_ok=True)
+                shutil.copy2(src, target)
         done.append((dest, str(target), kind))
     return done
 
@@ -212,7 +245,7 @@ def _linked_duplicates(binaries):
     return done
 
 
-a.binaries = _linked_duplicates(_without_debug_info(a.binaries))
+a.binaries = _linked_duplicates(_stripped(a.binaries))
 pyz = PYZ(a.pure)
 
 if ONEFILE:

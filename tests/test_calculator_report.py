@@ -20,6 +20,8 @@ import re
 import shutil
 import stat
 import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -465,3 +467,37 @@ def test_write_atomically_keeps_the_old_file_on_ctrl_c(tmp_path):
         raise KeyboardInterrupt
     assert path.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+
+
+_WITHOUT_TLS = r"""
+import sys
+sys.modules["ssl"] = sys.modules["_ssl"] = None  # a Python without TLS: `import ssl` fails
+from pedthrow_calc import cli
+status = cli.main(sys.argv[1:])
+import urllib.error
+import urllib.request
+try:  # what the report's layout gave fpdf2 in place of https refuses, before any network
+    urllib.request.build_opener().open("https://example.invalid/figure.png", timeout=1)
+except urllib.error.URLError as error:
+    print("refused:", error.reason)
+sys.exit(status)
+"""
+
+
+def test_report_is_the_same_on_a_python_without_tls(tmp_path):
+    # The frozen calculator is built without ssl (build/pedthrow.spec); fpdf2 subclasses
+    # https classes at import, which layout._https_refused stands in for. The report must be
+    # the same file, byte for byte, as with ssl, and an https address refused, not fetched.
+    args = ["report", "18.78", "--preset", "fig6", "--samples", "5000"]
+    root = Path(__file__).resolve().parents[1]  # this checkout's packages, not an install's
+    paths = [str(root / part) for part in ("core", "addin", "workbooks", "calculator")]
+    env = {**os.environ, "SOURCE_DATE_EPOCH": EPOCH,
+           "PYTHONPATH": os.pathsep.join([*paths, os.environ.get("PYTHONPATH", "")])}
+    plain, bare = tmp_path / "with-ssl.pdf", tmp_path / "without-ssl.pdf"
+    for script, path in (("from pedthrow_calc import cli; import sys; "
+                          "sys.exit(cli.main(sys.argv[1:]))", plain), (_WITHOUT_TLS, bare)):
+        done = subprocess.run([sys.executable, "-c", script, *args, "-o", str(path)],
+                              capture_output=True, text=True, env=env, timeout=300)
+        assert done.returncode == 0, done.stderr
+    assert "refused: this pedthrow has no TLS" in done.stdout
+    assert bare.read_bytes() == plain.read_bytes()

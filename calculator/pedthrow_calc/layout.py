@@ -158,6 +158,37 @@ def unrenderable(text: str) -> list[str]:
     return list(dict.fromkeys(bad))
 
 
+def _https_refused():
+    """Let fpdf2 import on a Python without TLS. fpdf2's image parser defines its https
+    handler and connection at import, as subclasses of ``urllib.request.HTTPSHandler`` and
+    ``http.client.HTTPSConnection``, which Python defines only where its ssl module loads. The
+    frozen calculator is built without OpenSSL (5 MB of the folder, and no command goes on the
+    network; build/pedthrow.spec): there both are given as classes that refuse to connect, so
+    an https address (which the report never gives fpdf2: its figures are in memory) fails
+    with this error instead of fpdf2 failing to import. Where Python has ssl, nothing
+    changes."""
+    import http.client
+    import urllib.error
+    import urllib.request
+
+    if hasattr(http.client, "HTTPSConnection") and hasattr(urllib.request, "HTTPSHandler"):
+        return
+    reason = "this pedthrow has no TLS (no ssl module): it opens no https address"
+
+    class HTTPSConnection(http.client.HTTPConnection):
+        default_port = http.client.HTTPS_PORT
+
+        def connect(self):
+            raise OSError(reason)
+
+    class HTTPSHandler(urllib.request.AbstractHTTPHandler):
+        def https_open(self, req):
+            raise urllib.error.URLError(reason)
+
+    http.client.HTTPSConnection = HTTPSConnection
+    urllib.request.HTTPSHandler = HTTPSHandler
+
+
 def pdf_bytes(blocks, *, size_mm, metadata: dict, footer: str, date, identity: str) -> bytes:
     """The PDF of ``blocks`` on pages of ``size_mm`` (width, height), with ``metadata``
     (title, subject, keywords, creator), ``footer`` on every page and ``date`` as its
@@ -167,6 +198,8 @@ def pdf_bytes(blocks, *, size_mm, metadata: dict, footer: str, date, identity: s
     import hashlib
 
     import matplotlib
+
+    _https_refused()
     from fpdf import FPDF
 
     class Document(FPDF):
