@@ -236,6 +236,34 @@ def _solve_in_chunks(s_p, collision: str, params: dict, n: int):
     return speeds, ill
 
 
+def _nominal_case(s_p, collision: str, given: dict):
+    """A range's case at its nominal values: ``(nominal, spreads, deterministic)``, the fixed
+    values with the nominal ones in place of the spreads (``s_p`` among them), the spreads by
+    name and the speed at the nominal values; refused without a spread."""
+    nominal, spreads = _split(s_p, given)
+    deterministic = vehicle_speed(nominal["s_p"], collision=collision,
+                                  **{name: nominal[name] for name in given})
+    _require_a_spread(spreads)
+    return nominal, spreads, deterministic
+
+
+def _solve_sample(what: str, drawn: dict, nominal: dict, collision: str, n: int):
+    """The speeds of a range's n draws (``drawn`` by name, the others at ``nominal``):
+    ``(sampled, speeds, ill_conditioned)``, every draw's speed (NaN where the throw does not
+    determine it), the speeds kept and how many were left out. A draw outside the model's
+    domain is refused as ``what`` leaving it, blaming the draw's own parameters."""
+    params = {name: drawn.get(name, value) for name, value in nominal.items() if name != "s_p"}
+    try:
+        sampled, ill = _solve_in_chunks(drawn.get("s_p", nominal["s_p"]), collision, params, n)
+        speeds, ill_conditioned = _without_ill(sampled, ill, n)
+    except DomainError as exc:
+        raise DomainError(
+            f"{what} leaves the model's domain: {exc}; narrow or truncate the spreads",
+            parameter=exc.parameter, related=exc.related, value=exc.value, valid=exc.valid,
+        ) from None
+    return sampled, speeds, ill_conditioned
+
+
 def _draws_error(why: Reason, count: int, n: int, extra: str = "") -> DomainError:
     return DomainError(f"{why} ({count} of {n} draws{extra})", parameter=why.parameter,
                        related=why.related, valid=why.valid)
@@ -393,10 +421,7 @@ def speed_range(
     qs = _check_range_percentiles(percentiles)
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
-    nominal, spreads = _split(s_p, given)
-    nominal_s_p = nominal.pop("s_p")
-    deterministic = vehicle_speed(nominal_s_p, collision=collision, **nominal)
-    _require_a_spread(spreads)
+    nominal, spreads, deterministic = _nominal_case(s_p, collision, given)
 
     drawn = {}
     truncated = {}
@@ -405,18 +430,8 @@ def speed_range(
             drawn[name], redrawn = _draw(name, spreads[name], n, seed)
             if redrawn:
                 truncated[name] = redrawn
-    params = {name: drawn.get(name, nominal[name]) for name in given}
-    s_draw = drawn.get("s_p", nominal_s_p)
-    try:
-        sampled, ill = _solve_in_chunks(s_draw, collision, params, n)
-        speeds, ill_conditioned = _without_ill(sampled, ill, n)
-    except DomainError as exc:
-        # The same parameters to blame as the draw's own refusal.
-        raise DomainError(
-            f"the Monte Carlo sample leaves the model's domain: {exc}; narrow or truncate "
-            "the spreads",
-            parameter=exc.parameter, related=exc.related, value=exc.value, valid=exc.valid,
-        ) from None
+    sampled, speeds, ill_conditioned = _solve_sample(
+        "the Monte Carlo sample", drawn, nominal, collision, n)
     kept = speeds.size
     shift = float(speeds[0])
     deviation = speeds - shift  # moments of shifted data: exact when all speeds agree
@@ -852,10 +867,7 @@ def speed_range_on_design(
     qs = _check_range_percentiles(percentiles)
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
-    nominal, spreads = _split(s_p, given)
-    nominal_s_p = nominal.pop("s_p")
-    deterministic = vehicle_speed(nominal_s_p, collision=collision, **nominal)
-    _require_a_spread(spreads)
+    nominal, spreads, deterministic = _nominal_case(s_p, collision, given)
     columns = _design_columns(design, spreads)
     n = next(iter(columns.values())).size
     drawn, truncated = {}, {}
@@ -863,16 +875,8 @@ def speed_range_on_design(
         drawn[name], outside = _design_values(name, dist, columns[name])
         if outside:
             truncated[name] = outside
-    params = {name: drawn.get(name, nominal[name]) for name in given}
-    s_draw = drawn.get("s_p", nominal_s_p)
-    try:
-        sampled, ill = _solve_in_chunks(s_draw, collision, params, n)
-        speeds, ill_conditioned = _without_ill(sampled, ill, n)
-    except DomainError as exc:
-        raise DomainError(
-            f"the design's sample leaves the model's domain: {exc}; narrow or truncate the "
-            "spreads", parameter=exc.parameter, related=exc.related, value=exc.value,
-            valid=exc.valid) from None
+    sampled, speeds, ill_conditioned = _solve_sample(
+        "the design's sample", drawn, nominal, collision, n)
     at = np.percentile(speeds, qs)
     return SpeedRange(
         low=float(at[int(np.argmin(qs))]),
