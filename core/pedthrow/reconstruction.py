@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _scaled
+from ._docstrings import fill
 from ._inputs import _safe_parameters, check_model_parameters
 from ._inverse import inverse
 from ._scaled import refuse_unrepresentable
@@ -86,6 +87,7 @@ class ReconstructionCoefficients(NamedTuple):
     B: float | np.ndarray
 
 
+@fill
 def reconstruction_coefficients(
     *,
     collision: str = "wrap",
@@ -134,10 +136,7 @@ def reconstruction_coefficients(
         Required when x_L is a :class:`~pedthrow.BilinearXL`, ignored otherwise.
     g : array_like of float, optional
         Acceleration of gravity, [m/s^2]; > 0. Default 9.81 (pedthrow's value).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {errors}
 
     Returns
     -------
@@ -146,15 +145,8 @@ def reconstruction_coefficients(
         ``errors="report"`` a :class:`~pedthrow.Report` ``(ReconstructionCoefficients,
         reason)``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
         Also when x_L is speed-dependent and ``v_c0`` is not given (``.parameter`` is
         ``"x_L"``).
 
@@ -182,10 +174,7 @@ def reconstruction_coefficients(
     with the unrounded alpha (docs/model.md, 'Table 2: the forward rows and the rounding of
     alpha').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -263,6 +252,7 @@ def reconstruction_coefficients(
     return ReconstructionCoefficients(*(scalar_or_array(x) for x in out))
 
 
+@fill
 def eq17_speed(s_p, A, B, *, errors: str = "raise"):
     r"""Vehicle speed of the reconstruction form, v_c0 = A sqrt(s_p - B), Eq 17, [m/s].
 
@@ -279,25 +269,15 @@ def eq17_speed(s_p, A, B, *, errors: str = "raise"):
         Coefficient A of Eq 18 (or A_p of Eq 15), [m^0.5/s]; finite and > 0.
     B : array_like of float
         Offset B of Eq 16, [m]; finite.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {errors}
 
     Returns
     -------
     float or ndarray
         Vehicle speed (launch speed with A_p), [m/s]; 0 <= v <= 150.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
         ``s_p < B`` is outside the form's domain (``.parameter`` ``"s_p"``).
 
     See Also
@@ -311,10 +291,7 @@ def eq17_speed(s_p, A, B, *, errors: str = "raise"):
 
         v_{p0} = A_p \sqrt{s_p - B} \quad (14), \qquad v_{c0} = A \sqrt{s_p - B} \quad (17)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -355,6 +332,7 @@ def eq17_speed(s_p, A, B, *, errors: str = "raise"):
     return finish_elementwise(checks, value)
 
 
+@fill
 def vehicle_speed(
     s_p,
     *,
@@ -388,39 +366,8 @@ def vehicle_speed(
         Measured throw distance, first contact to rest along the road, [m]; at least
         :func:`minimum_throw` for the parameters (the body dropped at v_c0 = 0) and at most
         the throw at 150 m/s.
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset for every model parameter left as ``None``: adult wrap collision or child
-        forward projection (:data:`pedthrow.parameters.PRESETS`, Table 1).
-    theta : array_like of float, optional
-        Launch angle above the road surface, [deg]; -60 <= theta <= 60. Preset: 5.9 (wrap),
-        0 (forward).
-    phi : array_like of float, optional
-        Road grade, positive uphill in the direction of travel, [deg]; -90 < phi < 90, with
-        ``tan|phi| <= 0.99 f_p``. Preset: 0.
-    h : array_like of float, optional
-        Centre-of-gravity height at launch, measured normal to the road, [m]; 0 <= h <= 5.
-        Preset: 1.0 (wrap), 0.4 (forward).
-    f_p : array_like of float, optional
-        Pedestrian-ground drag factor, [-]; > 0, and tan|phi| <= 0.99 f_p. Preset: 0.74.
-    mu : array_like of float, optional
-        Impulse ratio of the ground impact, Eq 9, [-]; >= 0. Default: equal to ``f_p``.
-    alpha : array_like of float, optional
-        Launch speed ratio v_p0 / v'_c0 of Eq 2, [-]; 0 < alpha <= 2. Preset: 1.0.
-    m_c : array_like of float, optional
-        Vehicle mass, [kg]; > 0 and >= m_p. Preset: 1125.
-    m_p : array_like of float, optional
-        Pedestrian mass, [kg]; > 0 and <= m_c. Preset: 65 (wrap), 30 (forward).
-    x_L : array_like of float or BilinearXL, optional
-        Pedestrian travel between the primary and the secondary impact, [m]; >= 0, or a
-        speed-dependent :class:`~pedthrow.BilinearXL`. Preset: Fig 3's model (wrap), 0
-        (forward).
-    g : array_like of float, optional
-        Acceleration of gravity, [m/s^2]; > 0. Default 9.81, pedthrow's value (the paper gives
-        none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {model_parameters}
+    {errors}
     detailed : bool, default False
         Return beside each speed how well the throw determines it: a
         :class:`~pedthrow.SpeedConditioning` (dv_c0/ds_p and the speeds of the throw +- u),
@@ -436,12 +383,7 @@ def vehicle_speed(
         :class:`~pedthrow.Report` with ``errors="report"``; a
         :class:`~pedthrow.SpeedConditioning` with ``detailed=True``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
+    {raises_domain_error}
         A throw shorter than the minimum throw, or longer than the throw at 150 m/s, is
         outside the domain (``.parameter`` ``"s_p"``); so are parameters for which one throw
         fits several speeds (``.parameter`` ``"theta"``, ``.related`` phi, mu, f_p, h), and
@@ -471,10 +413,7 @@ def vehicle_speed(
     analytic derivative and a bracket kept for every element, started from Eq 17 with the grade
     folded in.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------

@@ -54,6 +54,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import _kernel
+from ._docstrings import fill
 from ._inputs import (
     ARITHMETIC_RULE,  # noqa: F401 -- the ``valid`` of an overflow refusal, importable here
     _refuse_overflow,
@@ -168,13 +169,20 @@ class ThrowComponents:
 
 
 def _prepare(v_c0, collision, errors, given):
+    """A forward call checked and made safe for the kernel: ``(checks, shape, v, p)``, the
+    domain checks, the broadcast shape, and the speeds and parameters with their invalid
+    elements replaced by harmless values."""
     p = resolve_parameters(collision, **given)
     checks = Checks(errors)
     checks.within("v_c0", v_c0)
     check_model_parameters(checks, p)
-    return p, checks
+    v = np.asarray(v_c0, dtype=float)
+    shape = _shape(v, p)
+    safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
+    return checks, shape, safe_v, _safe_parameters(p, checks, shape)
 
 
+@fill
 def throw_distance(
     v_c0,
     *,
@@ -201,39 +209,8 @@ def throw_distance(
     ----------
     v_c0 : array_like of float
         Vehicle speed at first contact with the pedestrian, [m/s]; 0 <= v_c0 <= 150.
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset for every model parameter left as ``None``: adult wrap collision or child
-        forward projection (:data:`pedthrow.parameters.PRESETS`, Table 1).
-    theta : array_like of float, optional
-        Launch angle above the road surface, [deg]; -60 <= theta <= 60. Preset: 5.9 (wrap),
-        0 (forward).
-    phi : array_like of float, optional
-        Road grade, positive uphill in the direction of travel, [deg]; -90 < phi < 90, with
-        ``tan|phi| <= 0.99 f_p``. Preset: 0.
-    h : array_like of float, optional
-        Centre-of-gravity height at launch, measured normal to the road, [m]; 0 <= h <= 5.
-        Preset: 1.0 (wrap), 0.4 (forward).
-    f_p : array_like of float, optional
-        Pedestrian-ground drag factor, [-]; > 0, and tan|phi| <= 0.99 f_p. Preset: 0.74.
-    mu : array_like of float, optional
-        Impulse ratio of the ground impact, Eq 9, [-]; >= 0. Default: equal to ``f_p``.
-    alpha : array_like of float, optional
-        Launch speed ratio v_p0 / v'_c0 of Eq 2, [-]; 0 < alpha <= 2. Preset: 1.0.
-    m_c : array_like of float, optional
-        Vehicle mass, [kg]; > 0 and >= m_p. Preset: 1125.
-    m_p : array_like of float, optional
-        Pedestrian mass, [kg]; > 0 and <= m_c. Preset: 65 (wrap), 30 (forward).
-    x_L : array_like of float or BilinearXL, optional
-        Pedestrian travel between the primary and the secondary impact, [m]; >= 0, or a
-        speed-dependent :class:`~pedthrow.BilinearXL`. Preset: Fig 3's model (wrap), 0
-        (forward).
-    g : array_like of float, optional
-        Acceleration of gravity, [m/s^2]; > 0. Default 9.81, pedthrow's value (the paper gives
-        none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {model_parameters}
+    {errors}
 
     Returns
     -------
@@ -242,12 +219,7 @@ def throw_distance(
         road, [m]. A float for scalar input; a :class:`~pedthrow.Report` with
         ``errors="report"``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
+    {raises_domain_error}
 
     See Also
     --------
@@ -282,10 +254,7 @@ def throw_distance(
     :math:`g (f_p\cos\phi - \sin\phi)`, s counted negative. ``s_p`` is continuous in
     ``v_c0``, and increasing where :func:`pedthrow.throw_determines_speed` holds.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -305,11 +274,7 @@ def throw_distance(
                                  _kernel.SCALAR)
         if abs(value) <= LENGTH_MAX:  # else the array path says what overflows or is long
             return Report(value, np.array("")) if errors == "report" else value
-    p, checks = _prepare(v_c0, collision, errors, given)
-    v = np.asarray(v_c0, dtype=float)
-    shape = _shape(v, p)
-    safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
-    q = _safe_parameters(p, checks, shape)
+    checks, shape, safe_v, q = _prepare(v_c0, collision, errors, given)
     finite = []
     s_p = _kernel.forward(safe_v, q, shape, finite=finite)
     _refuse_overflow(checks, s_p, safe_v, q, shape, finite[0])
@@ -317,6 +282,7 @@ def throw_distance(
     return finish_elementwise(checks, s_p, shape)
 
 
+@fill
 def throw_components(
     v_c0,
     *,
@@ -342,39 +308,8 @@ def throw_components(
     ----------
     v_c0 : array_like of float
         Vehicle speed at first contact with the pedestrian, [m/s]; 0 <= v_c0 <= 150.
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset for every model parameter left as ``None``: adult wrap collision or child
-        forward projection (:data:`pedthrow.parameters.PRESETS`, Table 1).
-    theta : array_like of float, optional
-        Launch angle above the road surface, [deg]; -60 <= theta <= 60. Preset: 5.9 (wrap),
-        0 (forward).
-    phi : array_like of float, optional
-        Road grade, positive uphill in the direction of travel, [deg]; -90 < phi < 90, with
-        ``tan|phi| <= 0.99 f_p``. Preset: 0.
-    h : array_like of float, optional
-        Centre-of-gravity height at launch, measured normal to the road, [m]; 0 <= h <= 5.
-        Preset: 1.0 (wrap), 0.4 (forward).
-    f_p : array_like of float, optional
-        Pedestrian-ground drag factor, [-]; > 0, and tan|phi| <= 0.99 f_p. Preset: 0.74.
-    mu : array_like of float, optional
-        Impulse ratio of the ground impact, Eq 9, [-]; >= 0. Default: equal to ``f_p``.
-    alpha : array_like of float, optional
-        Launch speed ratio v_p0 / v'_c0 of Eq 2, [-]; 0 < alpha <= 2. Preset: 1.0.
-    m_c : array_like of float, optional
-        Vehicle mass, [kg]; > 0 and >= m_p. Preset: 1125.
-    m_p : array_like of float, optional
-        Pedestrian mass, [kg]; > 0 and <= m_c. Preset: 65 (wrap), 30 (forward).
-    x_L : array_like of float or BilinearXL, optional
-        Pedestrian travel between the primary and the secondary impact, [m]; >= 0, or a
-        speed-dependent :class:`~pedthrow.BilinearXL`. Preset: Fig 3's model (wrap), 0
-        (forward).
-    g : array_like of float, optional
-        Acceleration of gravity, [m/s^2]; > 0. Default 9.81, pedthrow's value (the paper gives
-        none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {model_parameters}
+    {errors}
 
     Returns
     -------
@@ -382,12 +317,7 @@ def throw_components(
         Arrays broadcast to the call's shape; with ``errors="report"`` a
         :class:`~pedthrow.Report` ``(ThrowComponents, reason)``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
+    {raises_domain_error}
 
     See Also
     --------
@@ -399,10 +329,7 @@ def throw_components(
     The equations are those of :func:`throw_distance` (Eqs 1-10); see docs/model.md, 'Eq 9:
     the Coulomb limit and sticking' for ``stuck``.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -415,17 +342,14 @@ def throw_components(
     """
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
-    p, checks = _prepare(v_c0, collision, errors, given)
-    v = np.asarray(v_c0, dtype=float)
-    shape = _shape(v, p)
-    safe_v = v if checks.ok else np.where(checks.invalid_mask(shape), 0.0, v)
-    q = _safe_parameters(p, checks, shape)
+    checks, shape, safe_v, q = _prepare(v_c0, collision, errors, given)
     comps = _kernel.forward(safe_v, q, shape, components=True)
     _refuse_overflow(checks, comps["s_p"], safe_v, q, shape)
     refuse_too_long(checks, comps["s_p"], safe_v, q, shape)
     return checks.finish(ThrowComponents(**comps), shape)
 
 
+@fill
 def minimum_throw(*, collision: str = "wrap", errors: str = "raise", **params):
     """The shortest throw the model gives for these parameters: s_p at v_c0 = 0, [m].
 
@@ -437,10 +361,7 @@ def minimum_throw(*, collision: str = "wrap", errors: str = "raise", **params):
     ----------
     collision : {"wrap", "forward"}, default "wrap"
         Preset for the parameters not given.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {errors}
     **params
         The model parameters of :func:`throw_distance` (theta, phi, h, f_p, mu, alpha, m_c,
         m_p, x_L, g), with the same units and valid ranges.
@@ -451,12 +372,7 @@ def minimum_throw(*, collision: str = "wrap", errors: str = "raise", **params):
         The throw distance at zero speed, [m]; negative where the body comes to rest behind
         the point of first contact (uphill).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
+    {raises_domain_error}
 
     See Also
     --------
