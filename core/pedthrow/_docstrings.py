@@ -1,14 +1,16 @@
 """Docstring texts that several public functions share, each written once.
 
 A docstring names a shared text by a line of its own, ``{name}``, indented as the text is to
-stand; :func:`fill` puts the text in its place when the module is imported. ``help()``, the
+stand; :func:`fill` puts the text in its place when the module is imported, and
+:func:`filler` makes such a decorator that also knows a module's own texts. ``help()``, the
 API reference (Sphinx's autodoc reads ``__doc__``) and the doctests see the whole docstring,
 the same text as if each function wrote it out.
 
 * ``{model_parameters}`` -- ``collision`` and the model parameters of Eqs 1-10 (theta ... g)
   of :func:`pedthrow.throw_distance`, :func:`pedthrow.throw_components` and
   :func:`pedthrow.vehicle_speed`;
-* ``{errors}`` -- the ``errors`` argument of an element-wise function;
+* ``{errors}`` -- the ``errors`` argument of an element-wise function; ``{gravity}`` -- its
+  ``g`` where g is an argument of its own;
 * ``{raises_domain_error}`` -- the Raises section of an element-wise function, and
   ``{beyond_floating_point}`` -- its sentence on results beyond floating point;
 * ``{references_brach_han}`` -- the References section's first entry, the paper.
@@ -50,6 +52,9 @@ x_L : array_like of float or BilinearXL, optional
 g : array_like of float, optional
     Acceleration of gravity, [m/s^2]; > 0. Default 9.81, pedthrow's value (the paper gives
     none).""",
+    "gravity": """\
+g : array_like of float, default 9.81
+    Acceleration of gravity, [m/s^2]; > 0 (pedthrow's value; the paper gives none).""",
     "errors": """\
 errors : {"raise", "nan", "report"}, default "raise"
     What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
@@ -77,9 +82,19 @@ References
 _PLACE = re.compile(r"^([ \t]*)\{([a-z_]+)\}[ \t]*$", flags=re.MULTILINE)
 
 
-def fill(obj):
-    """Decorator: ``obj``'s docstring with each ``{name}`` line replaced by ``SHARED[name]``,
-    indented as the line; an unknown name is a KeyError at import. Returns ``obj``."""
-    if obj.__doc__:  # None under python -OO
-        obj.__doc__ = _PLACE.sub(lambda m: textwrap.indent(SHARED[m[2]], m[1]), obj.__doc__)
-    return obj
+def filler(**texts):
+    """A decorator as :func:`fill` that also knows ``texts``, a module's own shared texts by
+    name (unindented), for the docstrings of that module's functions."""
+    known = {**SHARED, **texts}
+
+    def fill_docstring(obj):
+        if obj.__doc__:  # None under python -OO
+            obj.__doc__ = _PLACE.sub(lambda m: textwrap.indent(known[m[2]], m[1]), obj.__doc__)
+        return obj
+
+    return fill_docstring
+
+
+fill = filler()
+"""Decorator: ``obj``'s docstring with each ``{name}`` line replaced by ``SHARED[name]``,
+indented as the line; an unknown name is a KeyError at import. Returns ``obj``."""

@@ -30,6 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._docstrings import fill
 from ._inputs import _HARMLESS, _safe_parameters, _shape
 from ._inverse import _solve, inverse
 from ._rules import throw_slope
@@ -78,6 +79,7 @@ measurement of a rest position from a marked point of first contact."""
 _UNCERTAINTY_VALID = f"a finite throw uncertainty > 0 m and <= {LENGTH_MAX:g} m"
 
 
+@fill
 def speed_conditioning(
     s_p,
     *,
@@ -146,10 +148,7 @@ def speed_conditioning(
     ``v_c0 - speed_low`` and both differ from ``speed_change``; at the minimum throw the
     linearisation is of no use at all. See docs/model.md, 'What the throw determines'.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _scaled
+from ._docstrings import filler
 from ._scaled import refuse_unrepresentable
 from ._validation import (
     SPEED_VALID,
@@ -46,40 +47,36 @@ def _slide_ok(x):
     """0 < s <= LENGTH_MAX (pedthrow's bound of every length), finite."""
     return finite_pos(x) & (x <= LENGTH_MAX)
 
+
+_fill = filler(sliding_test="""\
+v_p0 : array_like of float
+    Horizontal release speed of the body, [m/s]; 0 <= v_p0 <= 150.
+s : array_like of float
+    Slide from first ground contact to rest, [m]; finite, > 0 and <= 10 km
+    (:data:`pedthrow.domain.LENGTH_MAX`).""")
+"""The docstring texts of the sliding tests' functions (:mod:`pedthrow._docstrings`): the
+measured release speed and slide."""
+
 __all__ = ["hill_drag", "hill_fp", "slide_distance"]
 
 
+@_fill
 def hill_drag(v_p0, s, *, g=G, errors="raise"):
     r"""Hill's drag factor from a sliding test, uncorrected for the ground impact, Eq 19, [-].
 
     Parameters
     ----------
-    v_p0 : array_like of float
-        Horizontal release speed of the body, [m/s]; 0 <= v_p0 <= 150.
-    s : array_like of float
-        Slide from first ground contact to rest, [m]; finite, > 0 and <= 10 km
-        (:data:`pedthrow.domain.LENGTH_MAX`).
-    g : array_like of float, default 9.81
-        Acceleration of gravity, [m/s^2]; > 0 (pedthrow's value; the paper gives none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {sliding_test}
+    {gravity}
+    {errors}
 
     Returns
     -------
     float or ndarray
         f_p = v_p0^2 / (2 g s), [-]; finite and >= 0.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -94,10 +91,7 @@ def hill_drag(v_p0, s, *, g=G, errors="raise"):
     The paper reports that Hill found 0.8 on average with this equation, and 0.74 with the
     impact correction of Eq 21.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
     .. [2] G. S. Hill, "Calculations of vehicle speed from pedestrian throw", Impact, J. Inst.
        Traffic Accident Investigation, Spring 1994, pp. 18-20.
 
@@ -120,6 +114,7 @@ def hill_drag(v_p0, s, *, g=G, errors="raise"):
     return finish_elementwise(checks, value)
 
 
+@_fill
 def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
     r"""Drag factor from a sliding test, corrected for the impact with the ground, Eq 21, [-].
 
@@ -128,22 +123,14 @@ def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
 
     Parameters
     ----------
-    v_p0 : array_like of float
-        Horizontal release speed of the body, [m/s]; 0 <= v_p0 <= 150.
-    s : array_like of float
-        Slide from first ground contact to rest, [m]; finite, > 0 and <= 10 km
-        (:data:`pedthrow.domain.LENGTH_MAX`).
+    {sliding_test}
     h : array_like of float, default 0.1
         Release height, [m]; finite and >= 0. The default 0.1 m is the height at which Hill's
         dummy was held in the paper's description of his tests ("approximately 0.1m above the
         ground"): a release height, not a centre-of-gravity height the paper states. Give the
         height of your own test.
-    g : array_like of float, default 9.81
-        Acceleration of gravity, [m/s^2]; > 0 (pedthrow's value; the paper gives none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {gravity}
+    {errors}
 
     Returns
     -------
@@ -151,15 +138,8 @@ def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
         Corrected drag factor, [-]; finite, >= 0 and <= :func:`hill_drag` of the same test
         (equal at h = 0).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -180,10 +160,7 @@ def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
     :math:`g s\,(g s + 2 v_{p0}\sqrt{2gh})`, its exact factorisation, and every product
     without overflow or underflow.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
     .. [2] G. S. Hill, "Calculations of vehicle speed from pedestrian throw", Impact, J. Inst.
        Traffic Accident Investigation, Spring 1994, pp. 18-20.
 
@@ -213,6 +190,7 @@ def hill_fp(v_p0, s, *, h=0.1, g=G, errors="raise"):
     return finish_elementwise(checks, value)
 
 
+@_fill
 def slide_distance(v_p0, *, f_p, theta=0.0, h=0.1, g=G, errors="raise"):
     r"""Slide from ground impact to rest on a flat road with mu = f_p, Eq 20, [m].
 
@@ -227,27 +205,16 @@ def slide_distance(v_p0, *, f_p, theta=0.0, h=0.1, g=G, errors="raise"):
     h : array_like of float, default 0.1
         Launch height, [m]; finite and >= 0. The default is the release height of Hill's
         tests as the paper describes them (see :func:`hill_fp`).
-    g : array_like of float, default 9.81
-        Acceleration of gravity, [m/s^2]; > 0 (pedthrow's value; the paper gives none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {gravity}
+    {errors}
 
     Returns
     -------
     float or ndarray
         Slide distance, [m]; finite and >= 0; 0 where the body sticks at ground impact.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -264,10 +231,7 @@ def slide_distance(v_p0, *, f_p, theta=0.0, h=0.1, g=G, errors="raise"):
     where the bracket is positive; where it is not, the Coulomb limit of Eq 9 stops the body
     (s = 0; docs/model.md, 'Eq 9: the Coulomb limit and sticking').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
     .. [2] G. S. Hill, "Calculations of vehicle speed from pedestrian throw", Impact, J. Inst.
        Traffic Accident Investigation, Spring 1994, pp. 18-20.
 

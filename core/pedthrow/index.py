@@ -35,6 +35,7 @@ from types import MappingProxyType
 import numpy as np
 
 from . import _scaled
+from ._docstrings import filler
 from ._scaled import refuse_unrepresentable
 from ._validation import (
     SPEED_VALID,
@@ -66,6 +67,41 @@ INDEX_COEFFICIENTS = MappingProxyType(
 )
 """(c1 [s^2/m], c2 [m/s]) of Eq 12: Evans & Smith (1999) and Happer et al. (2000)."""
 
+_fill = filler(
+    index_coefficients="""\
+coefficients : {"evans-smith", "happer"}, default "evans-smith"
+    Named coefficient set of :data:`INDEX_COEFFICIENTS`: Evans & Smith (c1 = 1/3.58^2
+    s^2/m, c2 = 0) or Happer et al. (c1 = 1/3.53^2 s^2/m, c2 = 0.72 m/s).
+c1 : float, optional
+    Your own c1, [s^2/m]; finite and > 0. Overrides ``coefficients``.
+c2 : float, optional
+    Your own c2, [m/s]; finite and >= 0. Default 0 when ``c1`` is given.""",
+    index_references="""\
+.. [2] A. K. Evans and R. Smith, "Vehicle speed calculation from pedestrian throw
+   distance", Proc. IMechE Part D 213, 441-448, 1999.
+.. [3] A. Happer et al., "Comprehensive Analysis Method for Vehicle/Pedestrian
+   Collisions", SAE Technical Paper 2000-01-0846, 2000.""",
+    searle_parameters="""\
+s_p : array_like of float
+    Total throw distance, flight and slide, [m]; finite, >= 0 and >= mu h.
+h : array_like of float
+    Launch height of the centre of gravity, [m]; finite and >= 0.
+mu : array_like of float
+    Searle's single friction coefficient over flight and slide, [-]; finite and > 0.""",
+    searle_launch_speed="""\
+Searle's equation gives the pedestrian *launch* speed, not the vehicle speed: the two are
+equal only for alpha = 1 and a negligible mass ratio. It is not part of Brach and Han's
+model; pedthrow offers it for comparison (docs/model.md, 'Throw-distance index and the
+Searle bounds'). Gravity is 9.81 m/s^2.
+
+References
+----------
+.. [1] J. A. Searle and A. Searle, "The Trajectories of Pedestrians, Motorcycles,
+   Motorcyclists, etc., Following a Road Accident", SAE Technical Paper 831622, 1983.""",
+)
+"""The docstring texts the index's and Searle's functions share (:mod:`pedthrow._docstrings`):
+the coefficients of Eq 12 and their sources, Searle's arguments, note and reference."""
+
 
 def _coefficients(coefficients, c1, c2):
     if c1 is not None or c2 is not None:
@@ -81,6 +117,7 @@ def _coefficients(coefficients, c1, c2):
     return INDEX_COEFFICIENTS[coefficients]
 
 
+@_fill
 def feq(v_c0, s_p, *, g=G, errors="raise"):
     r"""Throw-distance drag index f_eq = v_c0^2 / (2 g s_p), Eq 13, [-].
 
@@ -93,27 +130,16 @@ def feq(v_c0, s_p, *, g=G, errors="raise"):
         Vehicle speed at first contact, [m/s]; 0 <= v_c0 <= 150.
     s_p : array_like of float
         Throw distance, [m]; finite and > 0.
-    g : array_like of float, default 9.81
-        Acceleration of gravity, [m/s^2]; > 0 (pedthrow's value; the paper gives none).
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {gravity}
+    {errors}
 
     Returns
     -------
     float or ndarray
         f_eq, [-]; finite and >= 0 (0 only at v_c0 = 0).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -125,10 +151,7 @@ def feq(v_c0, s_p, *, g=G, errors="raise"):
 
         f_{eq} = \frac{v_{c0}^2}{2 g s_p}                                  \quad (13)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -149,6 +172,7 @@ def feq(v_c0, s_p, *, g=G, errors="raise"):
     return finish_elementwise(checks, value)
 
 
+@_fill
 def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, errors="raise"):
     r"""Throw distance of the empirical index, s_p = c1 (v_c0 + c2)^2, Eq 12, [m].
 
@@ -156,32 +180,16 @@ def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, 
     ----------
     v_c0 : array_like of float
         Vehicle speed at first contact, [m/s]; 0 <= v_c0 <= 150.
-    coefficients : {"evans-smith", "happer"}, default "evans-smith"
-        Named coefficient set of :data:`INDEX_COEFFICIENTS`: Evans & Smith (c1 = 1/3.58^2
-        s^2/m, c2 = 0) or Happer et al. (c1 = 1/3.53^2 s^2/m, c2 = 0.72 m/s).
-    c1 : float, optional
-        Your own c1, [s^2/m]; finite and > 0. Overrides ``coefficients``.
-    c2 : float, optional
-        Your own c2, [m/s]; finite and >= 0. Default 0 when ``c1`` is given.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {index_coefficients}
+    {errors}
 
     Returns
     -------
     float or ndarray
         Throw distance of the index, [m]; finite and >= 0.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
         An unknown ``coefficients`` name, or ``c2`` without ``c1``, is always an error.
 
     See Also
@@ -198,14 +206,8 @@ def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, 
     Both coefficient sets were fitted to wrap collisions on flat roads (docs/model.md,
     'Throw-distance index and the Searle bounds').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
-    .. [2] A. K. Evans and R. Smith, "Vehicle speed calculation from pedestrian throw
-       distance", Proc. IMechE Part D 213, 441-448, 1999.
-    .. [3] A. Happer et al., "Comprehensive Analysis Method for Vehicle/Pedestrian
-       Collisions", SAE Technical Paper 2000-01-0846, 2000.
+    {references_brach_han}
+    {index_references}
 
     Examples
     --------
@@ -229,6 +231,7 @@ def index_throw_distance(v_c0, *, coefficients="evans-smith", c1=None, c2=None, 
     return finish_elementwise(checks, value)
 
 
+@_fill
 def index_speed(s_p, *, coefficients="evans-smith", c1=None, c2=None, errors="raise"):
     r"""Vehicle speed of the empirical index, v_c0 = sqrt(s_p / c1) - c2, Eq 12 solved, [m/s].
 
@@ -237,32 +240,16 @@ def index_speed(s_p, *, coefficients="evans-smith", c1=None, c2=None, errors="ra
     s_p : array_like of float
         Throw distance, [m]; finite, >= c1 c2^2 (the index's throw at v_c0 = 0) and
         <= c1 (150 + c2)^2 (its throw at 150 m/s, pedthrow's speed limit).
-    coefficients : {"evans-smith", "happer"}, default "evans-smith"
-        Named coefficient set of :data:`INDEX_COEFFICIENTS`: Evans & Smith (c1 = 1/3.58^2
-        s^2/m, c2 = 0) or Happer et al. (c1 = 1/3.53^2 s^2/m, c2 = 0.72 m/s).
-    c1 : float, optional
-        Your own c1, [s^2/m]; finite and > 0. Overrides ``coefficients``.
-    c2 : float, optional
-        Your own c2, [m/s]; finite and >= 0. Default 0 when ``c1`` is given.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {index_coefficients}
+    {errors}
 
     Returns
     -------
     float or ndarray
         Vehicle speed of the index, [m/s]; 0 <= v_c0 <= 150.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -275,14 +262,8 @@ def index_speed(s_p, *, coefficients="evans-smith", c1=None, c2=None, errors="ra
 
         v_{c0} = \sqrt{s_p / c_1} - c_2                                     \quad (12)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
-    .. [2] A. K. Evans and R. Smith, "Vehicle speed calculation from pedestrian throw
-       distance", Proc. IMechE Part D 213, 441-448, 1999.
-    .. [3] A. Happer et al., "Comprehensive Analysis Method for Vehicle/Pedestrian
-       Collisions", SAE Technical Paper 2000-01-0846, 2000.
+    {references_brach_han}
+    {index_references}
 
     Examples
     --------
@@ -372,39 +353,25 @@ def _searle_speed(checks, speed, related=("mu", "h")):
                                   related=related)
 
 
+@_fill
 def searle_speed(s_p, *, theta, h, mu, errors="raise"):
     r"""Searle's pedestrian launch speed for a total throw s_p at launch angle ``theta``, [m/s].
 
     Parameters
     ----------
-    s_p : array_like of float
-        Total throw distance, flight and slide, [m]; finite, >= 0 and >= mu h.
-    h : array_like of float
-        Launch height of the centre of gravity, [m]; finite and >= 0.
-    mu : array_like of float
-        Searle's single friction coefficient over flight and slide, [-]; finite and > 0.
+    {searle_parameters}
     theta : array_like of float
         Launch angle, [deg]; -atan(1/mu) < theta < 90: launched more steeply downwards,
         cos(theta) + mu sin(theta) <= 0 and the equation has no throw.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {errors}
 
     Returns
     -------
     float or ndarray
         Launch speed, [m/s]; 0 <= v <= 150 (a longer throw is refused).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -416,15 +383,7 @@ def searle_speed(s_p, *, theta, h, mu, errors="raise"):
 
         v = \frac{\sqrt{2\mu g (s_p - \mu h)}}{\cos\theta + \mu\sin\theta}
 
-    Searle's equation gives the pedestrian *launch* speed, not the vehicle speed: the two are
-    equal only for alpha = 1 and a negligible mass ratio. It is not part of Brach and Han's
-    model; pedthrow offers it for comparison (docs/model.md, 'Throw-distance index and the
-    Searle bounds'). Gravity is 9.81 m/s^2.
-
-    References
-    ----------
-    .. [1] J. A. Searle and A. Searle, "The Trajectories of Pedestrians, Motorcycles,
-       Motorcyclists, etc., Following a Road Accident", SAE Technical Paper 831622, 1983.
+    {searle_launch_speed}
 
     Examples
     --------
@@ -450,21 +409,14 @@ def searle_speed(s_p, *, theta, h, mu, errors="raise"):
     return finish_elementwise(checks, value)
 
 
+@_fill
 def searle_min_speed(s_p, *, h, mu, errors="raise"):
     r"""Searle's minimum launch speed for a total throw s_p, at tan(theta) = mu, [m/s].
 
     Parameters
     ----------
-    s_p : array_like of float
-        Total throw distance, flight and slide, [m]; finite, >= 0 and >= mu h.
-    h : array_like of float
-        Launch height of the centre of gravity, [m]; finite and >= 0.
-    mu : array_like of float
-        Searle's single friction coefficient over flight and slide, [-]; finite and > 0.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {searle_parameters}
+    {errors}
 
     Returns
     -------
@@ -472,15 +424,8 @@ def searle_min_speed(s_p, *, h, mu, errors="raise"):
         Minimum launch speed over all launch angles, [m/s]; 0 <= v <= 150 (a longer throw
         is refused).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -492,15 +437,7 @@ def searle_min_speed(s_p, *, h, mu, errors="raise"):
 
         v_{min} = \sqrt{\frac{2\mu g (s_p - \mu h)}{1 + \mu^2}}
 
-    Searle's equation gives the pedestrian *launch* speed, not the vehicle speed: the two are
-    equal only for alpha = 1 and a negligible mass ratio. It is not part of Brach and Han's
-    model; pedthrow offers it for comparison (docs/model.md, 'Throw-distance index and the
-    Searle bounds'). Gravity is 9.81 m/s^2.
-
-    References
-    ----------
-    .. [1] J. A. Searle and A. Searle, "The Trajectories of Pedestrians, Motorcycles,
-       Motorcyclists, etc., Following a Road Accident", SAE Technical Paper 831622, 1983.
+    {searle_launch_speed}
 
     Examples
     --------
@@ -514,21 +451,14 @@ def searle_min_speed(s_p, *, h, mu, errors="raise"):
     return finish_elementwise(checks, value)
 
 
+@_fill
 def searle_max_speed(s_p, *, h, mu, errors="raise"):
     r"""Searle's maximum launch speed for a total throw s_p, at theta = 0, [m/s].
 
     Parameters
     ----------
-    s_p : array_like of float
-        Total throw distance, flight and slide, [m]; finite, >= 0 and >= mu h.
-    h : array_like of float
-        Launch height of the centre of gravity, [m]; finite and >= 0.
-    mu : array_like of float
-        Searle's single friction coefficient over flight and slide, [-]; finite and > 0.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {searle_parameters}
+    {errors}
 
     Returns
     -------
@@ -536,15 +466,8 @@ def searle_max_speed(s_p, *, h, mu, errors="raise"):
         Launch speed for a horizontal launch, [m/s]; 0 <= v <= 150 (a longer throw is
         refused).
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -556,15 +479,7 @@ def searle_max_speed(s_p, *, h, mu, errors="raise"):
 
         v_{max} = \sqrt{2\mu g (s_p - \mu h)}
 
-    Searle's equation gives the pedestrian *launch* speed, not the vehicle speed: the two are
-    equal only for alpha = 1 and a negligible mass ratio. It is not part of Brach and Han's
-    model; pedthrow offers it for comparison (docs/model.md, 'Throw-distance index and the
-    Searle bounds'). Gravity is 9.81 m/s^2.
-
-    References
-    ----------
-    .. [1] J. A. Searle and A. Searle, "The Trajectories of Pedestrians, Motorcycles,
-       Motorcyclists, etc., Following a Road Accident", SAE Technical Paper 831622, 1983.
+    {searle_launch_speed}
 
     Examples
     --------

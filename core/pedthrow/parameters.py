@@ -36,6 +36,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from types import MappingProxyType
 
+from ._docstrings import fill
 from .domain import V_MAX, DomainError
 from .secondary_impact import BILINEAR_WRAP, BilinearXL
 
@@ -164,6 +165,7 @@ def resolve_parameters(collision: str = "wrap", **given):
 
 
 @dataclass(frozen=True)
+@fill
 class Table2Row:
     """One row of Table 2 as printed: the parameters fitted to one data set and A, B of Eq 17.
 
@@ -200,10 +202,7 @@ class Table2Row:
     forward rows' A only with the unrounded alpha, about 1.34, 1.21 and 1.23 (docs/model.md,
     'Table 2: the forward rows and the rounding of alpha').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------

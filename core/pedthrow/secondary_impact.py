@@ -19,12 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._docstrings import fill
 from .domain import DomainError, FormError
 
 __all__ = ["BilinearXL", "BILINEAR_WRAP"]
 
 
 @dataclass(frozen=True)
+@fill
 class BilinearXL:
     r"""Speed-dependent x_L of Fig 3: x1, a linear ramp from (v1, x1) to (v2, x2), then x2.
 
@@ -67,10 +69,7 @@ class BilinearXL:
     Fig 3'); the paper calls the function arbitrary "to some extent" and in need of experimental
     verification.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------

@@ -60,6 +60,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._docstrings import fill
 from ._rules import CONDITIONING_RULE
 from ._sampling import (
     _as_sampled,
@@ -315,6 +316,7 @@ def _check_range_percentiles(percentiles) -> tuple[float, ...]:
     return qs
 
 
+@fill
 def speed_range(
     s_p,
     *,
@@ -394,10 +396,7 @@ def speed_range(
     s_p` exactly (Eqs 1-10), so the range holds on a grade and in the sticking regime. See
     docs/model.md, 'Speed ranges: the Fig 6 spreads'.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------

@@ -26,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _scaled
+from ._docstrings import fill
 from ._inputs import _safe_parameters, _shape, _xl_value, check_model_parameters
 from ._scaled import refuse_unrepresentable
 from ._validation import Checks, finite_nonneg, finite_pos, scalar_or_array, speed_positive_ok
@@ -71,6 +72,7 @@ class VehicleMotion(NamedTuple):
     d: float | np.ndarray
 
 
+@fill
 def vehicle_motion(
     v_c0,
     *,
@@ -98,10 +100,7 @@ def vehicle_motion(
         :func:`throw_distance` at ``v_c0`` with the same parameters.
     collision : {"wrap", "forward"}, default "wrap"
         Preset for the model parameters not given.
-    errors : {"raise", "nan", "report"}, default "raise"
-        What to do with input outside the domain: raise :class:`~pedthrow.DomainError`; set
-        the invalid elements of the result to NaN; or return a :class:`~pedthrow.Report` of
-        the result (NaN where invalid) and a :class:`~pedthrow.Reason` per element.
+    {errors}
     **params
         Model parameters of :func:`throw_distance` (theta, phi, h, f_p, mu, alpha, m_c, m_p,
         x_L, g), with its units and valid ranges; x_L and the masses enter t_0 and v'_c0.
@@ -113,15 +112,8 @@ def vehicle_motion(
         s_1, s_2 >= 0); with ``errors="report"`` a :class:`~pedthrow.Report`
         ``(VehicleMotion, reason)``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -139,10 +131,7 @@ def vehicle_motion(
     approximations of Eq 11'): for alpha != 1 it differs from "half its launch velocity", which
     would be :math:`\alpha v'_{c0}/2`. For forward projection x_L = 0, so t_0 = s_0 = 0.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -236,6 +225,7 @@ def _absorb(checks: Checks, reason: np.ndarray) -> None:
                           valid=r.valid)
 
 
+@fill
 def rest_separation(v_c0, **kwargs):
     r"""Distance d between the vehicle's and the pedestrian's rest positions, Eq 11, [m].
 
@@ -253,15 +243,8 @@ def rest_separation(v_c0, **kwargs):
         d, [m]; > 0 when the vehicle comes to rest beyond the pedestrian. With
         ``errors="report"`` a pair ``(d, reason)``.
 
-    Raises
-    ------
-    DomainError
-        With ``errors="raise"``, for input outside the domain; ``.parameter`` names the input
-        to blame and ``.valid`` its valid range. Its subclass :class:`~pedthrow.domain.FormError`
-        for input that is not a real number (text, a bool, a date).
-        Also where the result is beyond floating point (above 1.8e308, or nonzero
-        below 2.2e-308) for extreme inputs: the message says so and ``.parameter`` and
-        ``.related`` name the inputs involved.
+    {raises_domain_error}
+        {beyond_floating_point}
 
     See Also
     --------
@@ -273,10 +256,7 @@ def rest_separation(v_c0, **kwargs):
 
         d = s_0 + s_1 + s_2 - s_p                                           \quad (11)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
