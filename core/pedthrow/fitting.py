@@ -47,6 +47,7 @@ from scipy.optimize import least_squares
 from scipy.special import ndtri
 
 from . import _scaled
+from ._docstrings import filler
 from ._scaled import Scaled
 from .domain import DOMAINS, DomainError, FormError
 from .parameters import PRESETS, V_MAX, G, resolve_parameters
@@ -447,7 +448,26 @@ MAX_TEST_POINTS = 100_000
 hundreds of tests; far more is an input error (a column selected whole), and the fits' cost
 grows with it."""
 
+_fill = filler(
+    test_data="""\
+speeds : array_like of float
+    Measured vehicle impact speeds v_c0e, [m/s]; finite, 0 <= v <= 150.
+throws : array_like of float
+    Measured throw distances s_pe, [m]; finite, 0 <= s <= 10000, paired element by element
+    with ``speeds`` (any shape of the same size; flattened).""",
+    raises_test_data="""\
+Raises
+------
+DomainError
+    For data that are not finite numbers in range, of different sizes, empty, or fewer
+    than the fitted parameters (``.parameter`` is ``"speeds"`` or ``"throws"``, ``.index``
+    the first offending element), and for parameters or bounds outside the model's domain.""",
+)
+"""The docstring texts the fits share (:mod:`pedthrow._docstrings`): the test data and
+their refusal."""
 
+
+@_fill
 def fit_throw_model(
     speeds,
     throws,
@@ -476,11 +496,7 @@ def fit_throw_model(
 
     Parameters
     ----------
-    speeds : array_like of float
-        Measured vehicle impact speeds v_c0e, [m/s]; finite, 0 <= v <= 150.
-    throws : array_like of float
-        Measured throw distances s_pe, [m]; finite, 0 <= s <= 10000, paired element by element
-        with ``speeds`` (any shape of the same size; flattened).
+    {test_data}
     collision : {"wrap", "forward"}, default "wrap"
         Preset of the fixed parameters, and of the fitted pair (:data:`DEFAULT_FITTED`).
     fit : sequence of str, optional
@@ -496,12 +512,7 @@ def fit_throw_model(
     -------
     ThrowFit
 
-    Raises
-    ------
-    DomainError
-        For data that are not finite numbers in range, of different sizes, empty, or fewer
-        than the fitted parameters (``.parameter`` is ``"speeds"`` or ``"throws"``, ``.index``
-        the first offending element), and for parameters or bounds outside the model's domain.
+    {raises_test_data}
         Also for a fixed value given for a fitted parameter, or fixed values with which the
         model has no throw inside the bounds (e.g. f_p <= tan|phi|), or with which Eq 22's
         sum of squares is beyond floating point everywhere inside them (``.parameter`` the
@@ -520,10 +531,7 @@ def fit_throw_model(
     Standard errors come from the Jacobian at the minimum, a linearisation: see ``notes``
     before quoting one (docs/model.md, 'Fits to test data: Eqs 22-24').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -798,6 +806,7 @@ class DragFactorCheck(NamedTuple):
     h: float
 
 
+@_fill
 def implied_drag_factor(B, *, x_L, h, physical=PHYSICAL_DRAG_FACTOR) -> DragFactorCheck:
     r"""Eq 24, f_p = (B - x_L)/h: the drag factor a fitted B implies, flagged when not physical.
 
@@ -829,10 +838,7 @@ def implied_drag_factor(B, *, x_L, h, physical=PHYSICAL_DRAG_FACTOR) -> DragFact
 
         f_p = (B - x_L) / h                                                 \quad (24)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -950,6 +956,7 @@ def _eq17(A, B, s):
     return A * np.sqrt(np.maximum(s - B, 0.0))
 
 
+@_fill
 def fit_reconstruction(
     speeds,
     throws,
@@ -970,11 +977,7 @@ def fit_reconstruction(
 
     Parameters
     ----------
-    speeds : array_like of float
-        Measured vehicle impact speeds v_c0e, [m/s]; finite, 0 <= v <= 150.
-    throws : array_like of float
-        Measured throw distances s_pe, [m]; finite, 0 <= s <= 10000, paired element by element
-        with ``speeds`` (any shape of the same size; flattened).
+    {test_data}
     collision : {"wrap", "forward"}, default "wrap"
         Preset of ``h`` and ``x_L`` for Eq 24's check.
     x_L : float or BilinearXL, optional
@@ -991,12 +994,7 @@ def fit_reconstruction(
     -------
     ReconstructionFit
 
-    Raises
-    ------
-    DomainError
-        For data that are not finite numbers in range, of different sizes, empty, or fewer
-        than the fitted parameters (``.parameter`` is ``"speeds"`` or ``"throws"``, ``.index``
-        the first offending element), and for parameters or bounds outside the model's domain.
+    {raises_test_data}
         Also for data of so small a scale that A, B, Q or their covariance would be beyond
         floating point (the message says so; data of a tiny but representable scale are
         fitted in units scaled by a power of two, exactly).
@@ -1015,10 +1013,7 @@ def fit_reconstruction(
     The text's title of Table 3 names Eq 13, its footnote and Eq 23 name Eq 17; this is Eq 23
     (docs/model.md, 'Fits to test data: Eqs 22-24').
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -1274,6 +1269,7 @@ class FeqFit(NamedTuple):
     statistics: ResidualStatistics
 
 
+@_fill
 def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
     r"""f_eq of Eq 13 by least squares of the throw-distance deviations from the index curve.
 
@@ -1282,11 +1278,7 @@ def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
 
     Parameters
     ----------
-    speeds : array_like of float
-        Measured vehicle impact speeds v_c0e, [m/s]; finite, 0 <= v <= 150.
-    throws : array_like of float
-        Measured throw distances s_pe, [m]; finite, 0 <= s <= 10000, paired element by element
-        with ``speeds`` (any shape of the same size; flattened).
+    {test_data}
     g : float, default 9.81
         Acceleration of gravity, [m/s^2]; finite and > 0 (pedthrow's value).
 
@@ -1294,12 +1286,7 @@ def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
     -------
     FeqFit
 
-    Raises
-    ------
-    DomainError
-        For data that are not finite numbers in range, of different sizes, empty, or fewer
-        than the fitted parameters (``.parameter`` is ``"speeds"`` or ``"throws"``, ``.index``
-        the first offending element), and for parameters or bounds outside the model's domain.
+    {raises_test_data}
         Also when every speed or every throw is 0, and for data with which f_eq, its
         standard error or Q is beyond floating point (throws or speeds too small for the
         arithmetic: the message says so).
@@ -1314,10 +1301,7 @@ def fit_feq(speeds, throws, *, g: float = G) -> FeqFit:
 
         f_{eq} = \frac{v_{c0}^2}{2 g s_p}                                  \quad (13)
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -1450,6 +1434,7 @@ class TestDataFit(NamedTuple):
 TestDataFit.__test__ = False  # not a pytest test class despite its name
 
 
+@_fill
 def fit_test_data(
     speeds,
     throws,
@@ -1467,11 +1452,7 @@ def fit_test_data(
 
     Parameters
     ----------
-    speeds : array_like of float
-        Measured vehicle impact speeds v_c0e, [m/s]; finite, 0 <= v <= 150.
-    throws : array_like of float
-        Measured throw distances s_pe, [m]; finite, 0 <= s <= 10000, paired element by element
-        with ``speeds`` (any shape of the same size; flattened).
+    {test_data}
     collision : {"wrap", "forward"}, default "wrap"
         Preset of the fixed parameters and of the fitted pair.
     fit : sequence of str, optional
@@ -1489,21 +1470,13 @@ def fit_test_data(
     TestDataFit
         ``(model, reconstruction, index)``; ``summary()`` flattens it.
 
-    Raises
-    ------
-    DomainError
-        For data that are not finite numbers in range, of different sizes, empty, or fewer
-        than the fitted parameters (``.parameter`` is ``"speeds"`` or ``"throws"``, ``.index``
-        the first offending element), and for parameters or bounds outside the model's domain.
+    {raises_test_data}
 
     Notes
     -----
     See docs/model.md, 'Fits to test data: Eqs 22-24'.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
