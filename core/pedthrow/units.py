@@ -24,6 +24,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ._docstrings import filler
 from .domain import DomainError, as_real
 
 __all__ = [
@@ -57,6 +58,36 @@ UNIT_SYSTEMS = MappingProxyType(
     }
 )
 """The unit systems the Excel and CLI layers offer, keyed by their speed unit."""
+
+_fill = filler(
+    unit="""\
+unit : str
+    ``"m/s"``, ``"km/h"``, ``"mph"``, ``"m"``, ``"ft"``, ``"kg"`` or ``"lb"``.""",
+    raises_conversion="""\
+Raises
+------
+DomainError
+    For a unit name not listed (``.parameter`` is ``"unit"``); names are exact: ``"kmh"``
+    or ``"KM/H"`` is an error, never a guess. For a finite value whose conversion is
+    beyond floating point -- infinite, or a nonzero normal value that would become 0 or
+    subnormal (``.parameter`` is ``"value"``); its subclass
+    :class:`~pedthrow.domain.FormError` for a value that is not a real number (a bool,
+    text).""",
+    speed_and_length_units="""\
+speed_unit : str
+    ``"m/s"``, ``"km/h"`` or ``"mph"``.
+length_unit : str
+    ``"m"`` or ``"ft"``.""",
+    raises_per_length="""\
+Raises
+------
+DomainError
+    For a unit name not listed, or one of the wrong kind (``.parameter`` is
+    ``"speed_unit"`` or ``"length_unit"``); for a value whose conversion is beyond
+    floating point, as for :func:`from_si` (``.parameter`` is ``"value"``).""",
+)
+"""The docstring texts the conversions share (:mod:`pedthrow._docstrings`): the unit
+arguments and their refusals."""
 
 
 def _factor(unit: str) -> float:
@@ -95,6 +126,7 @@ def unit_kind(unit: str) -> str:
     return _KIND[unit]
 
 
+@_fill
 def to_si(value, unit: str):
     """A value in ``unit`` expressed in the core's SI unit of its kind: m/s, m or kg.
 
@@ -103,23 +135,14 @@ def to_si(value, unit: str):
     value : array_like of float
         The value(s) in ``unit``.
         NaN and infinities pass through unchanged: a conversion checks no domain.
-    unit : str
-        ``"m/s"``, ``"km/h"``, ``"mph"``, ``"m"``, ``"ft"``, ``"kg"`` or ``"lb"``.
+    {unit}
 
     Returns
     -------
     float or ndarray
         The value(s) in m/s, m or kg (a float for scalar input).
 
-    Raises
-    ------
-    DomainError
-        For a unit name not listed (``.parameter`` is ``"unit"``); names are exact: ``"kmh"``
-        or ``"KM/H"`` is an error, never a guess. For a finite value whose conversion is
-        beyond floating point -- infinite, or a nonzero normal value that would become 0 or
-        subnormal (``.parameter`` is ``"value"``); its subclass
-        :class:`~pedthrow.domain.FormError` for a value that is not a real number (a bool,
-        text).
+    {raises_conversion}
 
     See Also
     --------
@@ -141,6 +164,7 @@ def to_si(value, unit: str):
     return _convert(value, _factor(unit), unit, "the core's SI unit", divide=False)
 
 
+@_fill
 def from_si(value, unit: str):
     """A value in m/s, m or kg expressed in ``unit``.
 
@@ -149,23 +173,14 @@ def from_si(value, unit: str):
     value : array_like of float
         The value(s) in the SI unit of the kind of ``unit``.
         NaN and infinities pass through unchanged: a conversion checks no domain.
-    unit : str
-        ``"m/s"``, ``"km/h"``, ``"mph"``, ``"m"``, ``"ft"``, ``"kg"`` or ``"lb"``.
+    {unit}
 
     Returns
     -------
     float or ndarray
         The value(s) in ``unit``.
 
-    Raises
-    ------
-    DomainError
-        For a unit name not listed (``.parameter`` is ``"unit"``); names are exact: ``"kmh"``
-        or ``"KM/H"`` is an error, never a guess. For a finite value whose conversion is
-        beyond floating point -- infinite, or a nonzero normal value that would become 0 or
-        subnormal (``.parameter`` is ``"value"``); its subclass
-        :class:`~pedthrow.domain.FormError` for a value that is not a real number (a bool,
-        text).
+    {raises_conversion}
 
     See Also
     --------
@@ -259,6 +274,7 @@ def _speed_and_length_units(speed_unit: str, length_unit: str) -> None:
                               value=unit, valid=names)
 
 
+@_fill
 def reconstruction_a_from_si(value, speed_unit: str, length_unit: str):
     r"""Eq 17's coefficient A from m/s per sqrt(m) to ``speed_unit`` per sqrt(``length_unit``).
 
@@ -275,22 +291,14 @@ def reconstruction_a_from_si(value, speed_unit: str, length_unit: str):
     ----------
     value : array_like of float
         A in m/s per sqrt(m). NaN and infinities pass through unchanged.
-    speed_unit : str
-        ``"m/s"``, ``"km/h"`` or ``"mph"``.
-    length_unit : str
-        ``"m"`` or ``"ft"``.
+    {speed_and_length_units}
 
     Returns
     -------
     float or ndarray
         A in ``speed_unit`` per sqrt(``length_unit``) (a float for scalar input).
 
-    Raises
-    ------
-    DomainError
-        For a unit name not listed, or one of the wrong kind (``.parameter`` is
-        ``"speed_unit"`` or ``"length_unit"``); for a value whose conversion is beyond
-        floating point, as for :func:`from_si` (``.parameter`` is ``"value"``).
+    {raises_per_length}
 
     See Also
     --------
@@ -315,6 +323,7 @@ def reconstruction_a_from_si(value, speed_unit: str, length_unit: str):
     return speed * per_root_length
 
 
+@_fill
 def speed_per_length_from_si(value, speed_unit: str, length_unit: str):
     r"""A speed per length, such as dv_c0/ds_p, from m/s per m to ``speed_unit`` per
     ``length_unit``.
@@ -334,22 +343,14 @@ def speed_per_length_from_si(value, speed_unit: str, length_unit: str):
     ----------
     value : array_like of float
         The quantity in m/s per m, [1/s]. NaN and infinities pass through unchanged.
-    speed_unit : str
-        ``"m/s"``, ``"km/h"`` or ``"mph"``.
-    length_unit : str
-        ``"m"`` or ``"ft"``.
+    {speed_and_length_units}
 
     Returns
     -------
     float or ndarray
         The quantity in ``speed_unit`` per ``length_unit`` (a float for scalar input).
 
-    Raises
-    ------
-    DomainError
-        For a unit name not listed, or one of the wrong kind (``.parameter`` is
-        ``"speed_unit"`` or ``"length_unit"``); for a value whose conversion is beyond
-        floating point, as for :func:`from_si` (``.parameter`` is ``"value"``).
+    {raises_per_length}
 
     See Also
     --------
