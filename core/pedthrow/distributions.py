@@ -26,6 +26,7 @@ from types import MappingProxyType
 import numpy as np
 from scipy.special import ndtr, ndtri
 
+from ._docstrings import filler
 from ._scaled import HUGE
 from .domain import DOMAINS, MEASURED_THROW, DomainError, FormError
 
@@ -55,6 +56,27 @@ PARAMETER_DOMAINS = MappingProxyType({**DOMAINS, "s_p": MEASURED_THROW})
 """Domain of each parameter, for the checks on its distribution: the core's table
 (:data:`pedthrow.domain.DOMAINS`), with the measured throw bounded below by 0."""
 
+_fill = filler(
+    raises_spread="""\
+Raises
+------
+DomainError
+    For impossible numbers (``.parameter`` is ``"spread"``); its subclass
+    :class:`~pedthrow.domain.FormError` for a value that is not a real number.""",
+    scaled="""\
+Parameters
+----------
+factor : float
+    The unit's factor, e.g. 0.3048 from ft to m (a negative factor swaps the bounds).
+
+Returns
+-------
+The distribution of the same class.""",
+)
+"""The docstring texts the three distributions share (:mod:`pedthrow._docstrings`): their
+refusal, and the arguments and result of ``scaled``."""
+
+
 def _check_real(name: str, value) -> float:
     """One finite real number for a distribution's argument ``name`` ("Normal sd", ...)."""
     if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
@@ -80,6 +102,7 @@ def _std_truncnorm_ppf(u: np.ndarray, a: float, b: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+@_fill
 class Normal:
     """Normal distribution N(mean, sd) of a parameter, in the parameter's unit.
 
@@ -90,11 +113,7 @@ class Normal:
     sd : float
         Standard deviation, finite and >= 0; ``sd = 0`` gives the fixed value ``mean``.
 
-    Raises
-    ------
-    DomainError
-        For impossible numbers (``.parameter`` is ``"spread"``); its subclass
-        :class:`~pedthrow.domain.FormError` for a value that is not a real number.
+    {raises_spread}
 
     See Also
     --------
@@ -129,17 +148,11 @@ class Normal:
         """The case's value: the mean."""
         return self.mean
 
+    @_fill
     def scaled(self, factor: float) -> Normal:
         """The same distribution in another unit: every value multiplied by ``factor``.
 
-        Parameters
-        ----------
-        factor : float
-            The unit's factor, e.g. 0.3048 from ft to m (a negative factor swaps the bounds).
-
-        Returns
-        -------
-        The distribution of the same class.
+        {scaled}
 
         Examples
         --------
@@ -167,6 +180,7 @@ class Normal:
 
 
 @dataclass(frozen=True)
+@_fill
 class TruncatedNormal:
     """Normal N(mean, sd) restricted to [low, high] and renormalised, in the parameter's unit.
 
@@ -180,11 +194,7 @@ class TruncatedNormal:
         Bounds, low < high; either may be infinite. They must lie inside the parameter's
         domain when drawn (a bound may sit on an edge, e.g. ``low=0`` for f_p).
 
-    Raises
-    ------
-    DomainError
-        For impossible numbers (``.parameter`` is ``"spread"``); its subclass
-        :class:`~pedthrow.domain.FormError` for a value that is not a real number.
+    {raises_spread}
 
     Examples
     --------
@@ -232,17 +242,11 @@ class TruncatedNormal:
         """The case's value: the mean of the untruncated normal (the mode)."""
         return self.mean
 
+    @_fill
     def scaled(self, factor: float) -> TruncatedNormal:
         """The same distribution in another unit: every value multiplied by ``factor``.
 
-        Parameters
-        ----------
-        factor : float
-            The unit's factor, e.g. 0.3048 from ft to m (a negative factor swaps the bounds).
-
-        Returns
-        -------
-        The distribution of the same class.
+        {scaled}
 
         Examples
         --------
@@ -273,6 +277,7 @@ class TruncatedNormal:
 
 
 @dataclass(frozen=True)
+@_fill
 class Uniform:
     """Uniform distribution on [low, high], in the parameter's unit.
 
@@ -281,11 +286,7 @@ class Uniform:
     low, high : float
         Bounds, finite, low <= high (``low == high``: the fixed value).
 
-    Raises
-    ------
-    DomainError
-        For impossible numbers (``.parameter`` is ``"spread"``); its subclass
-        :class:`~pedthrow.domain.FormError` for a value that is not a real number.
+    {raises_spread}
 
     Examples
     --------
@@ -311,17 +312,11 @@ class Uniform:
         """The case's value: the midpoint."""
         return 0.5 * self.low + 0.5 * self.high  # no overflowing sum
 
+    @_fill
     def scaled(self, factor: float) -> Uniform:
         """The same distribution in another unit: every value multiplied by ``factor``.
 
-        Parameters
-        ----------
-        factor : float
-            The unit's factor, e.g. 0.3048 from ft to m (a negative factor swaps the bounds).
-
-        Returns
-        -------
-        The distribution of the same class.
+        {scaled}
 
         Examples
         --------
