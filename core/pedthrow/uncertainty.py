@@ -60,7 +60,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._docstrings import fill
+from ._docstrings import filler
 from ._rules import CONDITIONING_RULE
 from ._sampling import (
     _as_sampled,
@@ -116,6 +116,19 @@ as truncating does (the 5th percentile is at worst the 4.9th or the 5.1th)."""
 # one more parameter random does not change the draws of the others.
 _STREAMS = ("s_p", *MODEL_PARAMETERS)
 _TINY = float(np.finfo(float).tiny)
+
+_fill = filler(spread_parameters="""\
+collision : {"wrap", "forward"}, default "wrap"
+    Preset of the parameters given as ``None``.
+theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
+    Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
+    :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
+    inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
+    draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
+g : float, optional
+    Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).""")
+"""The docstring texts of the ranges (:mod:`pedthrow._docstrings`): the model's parameters as
+numbers or spreads."""
 
 
 FIG6_SPREADS = MappingProxyType({"f_p": Normal(0.80, 0.20), "theta": Normal(4.21, 0.80)})
@@ -316,7 +329,7 @@ def _check_range_percentiles(percentiles) -> tuple[float, ...]:
     return qs
 
 
-@fill
+@_fill
 def speed_range(
     s_p,
     *,
@@ -348,15 +361,7 @@ def speed_range(
     s_p : float or distribution
         Measured throw distance, [m]; >= 0 (a distribution: inside s_p >= 0) and at least the
         model's minimum throw for every draw.
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset of the parameters given as ``None``.
-    theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
-        Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
-        :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
-        inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
-        draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
-    g : float, optional
-        Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).
+    {spread_parameters}
     n : int, default 100000
         Number of samples, 1 <= n <= 10^7 (:data:`MAX_SAMPLES`). The percentiles' sampling
         error falls as 1/sqrt(n); 10^5 gives the 5th/95th percentiles to about 0.1 % of the
@@ -532,6 +537,7 @@ _SENSITIVITY_ORDER = ("s_p", "theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "
 _STEP = 6e-6  # ~ cube root of machine epsilon: balances truncation and rounding error
 
 
+@_fill
 def sensitivity(
     s_p,
     *,
@@ -557,15 +563,7 @@ def sensitivity(
     ----------
     s_p : float or distribution
         Measured throw distance, [m].
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset of the parameters given as ``None``.
-    theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
-        Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
-        :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
-        inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
-        draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
-    g : float, optional
-        Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).
+    {spread_parameters}
     levels : (float, float), default (5, 95)
         Percentiles of a distribution taken as the parameter's low and high value, low < high,
         in [0, 100] (``(0, 100)`` gives a Uniform's bounds).
