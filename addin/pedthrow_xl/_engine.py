@@ -13,7 +13,7 @@ Three promises hold for every function, whatever Excel hands it:
 * **No exception reaches a cell.** A refusal of the core becomes the cell's error with the
   core's reason; an arithmetic failure inside the core (``ZeroDivisionError`` and the like)
   is ``#NUM!`` for the cells it belongs to; anything else unexpected is ``#VALUE!`` saying
-  so (:meth:`Udf.__call__`).
+  so (:meth:`Engine.__call__`).
 * **No number that is not one.** A NaN or infinity from the core is ``#NUM!`` with a reason,
   never a number in a cell.
 * **A row does not depend on its neighbours.** The core is called on blocks of at most
@@ -58,8 +58,8 @@ from ._cells import (
     value_error,
 )
 
-__all__ = ["Param", "Udf", "CaseUdf", "DataUdf", "DataResult", "Result", "UNIT_CHOICES",
-           "ROWS_PER_CORE_CALL", "single_output", "refusal"]
+__all__ = ["Engine", "Param", "Udf", "CaseUdf", "DataUdf", "DataResult", "Result",
+           "UNIT_CHOICES", "ROWS_PER_CORE_CALL", "single_output", "refusal"]
 
 UNIT_CHOICES = {name.lower(): name for name in UNIT_SYSTEMS}
 """Accepted spellings of ``units`` (case and surrounding blanks do not matter)."""
@@ -130,6 +130,30 @@ def _failure(name: str, exc: Exception) -> ExcelError:
                        "please report it with the inputs")
 
 
+class Engine:
+    """What every engine shares: its two entry points, which never raise.
+
+    ``udf(*args)`` is the Excel value(s) of one call and ``udf.reasons(*args)`` the reason of
+    each cell (``""`` where a number), both from the engine's ``evaluate(args)``,
+    ``to_excel(result)`` and ``to_reasons(result)``; whatever goes wrong outside the core's
+    call is the whole call's ``#VALUE!`` with its reason (:func:`_failure`)."""
+
+    def __call__(self, *args):
+        """The Excel value(s) of one call. Never raises: whatever goes wrong is a cell
+        error with its reason."""
+        try:
+            return self.to_excel(self.evaluate(args))
+        except Exception as exc:  # the layer's promise: an error value, never an exception
+            return _failure(self.name, exc)
+
+    def reasons(self, *args):
+        """The reason of each cell of ``self(*args)`` (``""`` where a number)."""
+        try:
+            return self.to_reasons(self.evaluate(args))
+        except Exception as exc:
+            return _fit(_failure(self.name, exc).reason)
+
+
 @dataclass(frozen=True)
 class Param:
     """One Excel argument of a UDF.
@@ -166,7 +190,7 @@ class Result:
 
 
 @dataclass(frozen=True)
-class Udf:
+class Udf(Engine):
     """A UDF: its arguments, the core function and the kinds of its outputs.
 
     ``pick`` takes the core's value (before unit conversion) to a tuple of outputs, one per
@@ -194,21 +218,6 @@ class Udf:
     def __post_init__(self):
         names = {p.core: p.name for p in self.params if p.core}
         object.__setattr__(self, "excel_name_of", names)
-
-    def __call__(self, *args):
-        """The Excel value(s) of one call. Never raises: whatever goes wrong is a cell
-        error with its reason."""
-        try:
-            return self.to_excel(self.evaluate(args))
-        except Exception as exc:  # the layer's promise: an error value, never an exception
-            return _failure(self.name, exc)
-
-    def reasons(self, *args):
-        """The reason of each cell of ``self(*args)`` (``""`` where a number)."""
-        try:
-            return self.to_reasons(self.evaluate(args))
-        except Exception as exc:
-            return _fit(_failure(self.name, exc).reason)
 
     # -- evaluation --------------------------------------------------------------------
     def evaluate(self, args) -> Result:
@@ -317,9 +326,13 @@ class Udf:
             elif p.choices is not None:
                 kwargs[p.core] = c.value if c.single else c.value[first]
             else:
-                number = c.value if c.single else c.value[index]
-                kwargs[p.core] = number if p.unit is None else to_si(number, system[p.unit])
+                kwargs[p.core] = self._si(p, c, first, index, system)
         return kwargs, units
+
+    def _si(self, p: Param, c: Cells, first: int, index, system: Mapping[str, str]):
+        """The numbers of argument ``p`` for the cells ``index``, in SI."""
+        number = c.value if c.single else c.value[index]
+        return number if p.unit is None else to_si(number, system[p.unit])
 
     def _call_core(self, kwargs: dict, units: str):
         """(output columns converted to ``units``, reasons, reasons of the optional outputs
@@ -493,21 +506,9 @@ class CaseUdf(Udf):
         for i in (np.arange(n)[block] if isinstance(block, slice) else block):
             Udf._run_block(self, flat, values, errors, np.array([i]), n, missing)
 
-    def _core_arguments(self, cells: list[Cells], first: int, index):
-        units = _DEFAULT_UNITS
-        for p, c in zip(self.params, cells, strict=True):
-            if p.core is None:
-                units = (c.value if c.single else c.value[first]) or _DEFAULT_UNITS
-        system = UNIT_SYSTEMS[units]
-        kwargs = {}
-        for p, c in zip(self.params, cells, strict=True):
-            empty = c.empty if isinstance(c.empty, bool) else bool(c.empty[first])
-            if p.core is None or (empty and p.default is None):
-                continue
-            value = p.default if empty else (c.value if c.single else c.value[first])
-            kwargs[p.core] = value if p.choices is not None or empty else _case_si(
-                value, p.unit, system)
-        return kwargs, units
+    def _si(self, p: Param, c: Cells, first: int, index, system: Mapping[str, str]):
+        """The case's value of argument ``p`` (cell ``first``), in SI."""
+        return _case_si(c.value if c.single else c.value[first], p.unit, system)
 
     def _call_core(self, kwargs: dict, units: str):
         with np.errstate(all="ignore"):
@@ -531,7 +532,7 @@ class DataResult:
 
 
 @dataclass(frozen=True)
-class DataUdf:
+class DataUdf(Engine):
     """A UDF over one data set: the first ``data`` arguments are ranges paired cell by cell
     (row-major), whose pairs of blank cells are dropped; the other arguments are single
     cells. One core call with the data as 1-D SI arrays; the result is one row, whose cells
@@ -549,18 +550,6 @@ class DataUdf:
     columns: Callable
     data: int = 2
     undetermined: tuple[type, ...] = ()
-
-    def __call__(self, *args):
-        try:
-            return self.to_excel(self.evaluate(args))
-        except Exception as exc:  # the layer's promise: an error value, never an exception
-            return _failure(self.name, exc)
-
-    def reasons(self, *args):
-        try:
-            return self.to_reasons(self.evaluate(args))
-        except Exception as exc:
-            return _fit(_failure(self.name, exc).reason)
 
     def evaluate(self, args) -> DataResult:
         args = tuple(args) + (None,) * (len(self.params) - len(args))

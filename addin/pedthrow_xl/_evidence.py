@@ -42,7 +42,17 @@ from ._cells import (
     read_argument,
     value_error,
 )
-from ._engine import _NOT_FINITE, _UNITS_NOTE, Param, _failure, _fit, _label, _quote, refusal
+from ._engine import (
+    _NOT_FINITE,
+    _UNITS_NOTE,
+    Engine,
+    Param,
+    _case_si,
+    _fit,
+    _label,
+    _quote,
+    refusal,
+)
 
 __all__ = ["CACHE_SIZE", "EvidenceRow", "EvidenceUdf", "NOT_FINITE", "finite", "per_cell_values",
            "read_evidence"]
@@ -133,14 +143,6 @@ def _si_rows(rows: list[EvidenceRow], system) -> list[tuple[str, float, float]]:
     return out
 
 
-def _case_si(value, unit: str | None, system):
-    """One argument in SI: a number converted, a distribution scaled (``dist.scaled``)."""
-    if unit is None:
-        return value if hasattr(value, "scaled") else float(value)
-    factor = to_si(1.0, system[unit])
-    return value.scaled(factor) if hasattr(value, "scaled") else to_si(value, system[unit])
-
-
 _CACHE: OrderedDict[str, object] = OrderedDict()
 
 
@@ -180,7 +182,7 @@ class Evaluated:
 
 
 @dataclass(frozen=True)
-class EvidenceUdf:
+class EvidenceUdf(Engine):
     """A UDF over one case's evidence: ``params[0]`` is the evidence range, the others
     single cells (``per_cell``, if named, may be a range: one result per cell).
 
@@ -204,18 +206,6 @@ class EvidenceUdf:
     per_cell: str | None = None
     check: Callable = lambda shown: None
     aliases: tuple[tuple[str, str], ...] = ()
-
-    def __call__(self, *args):
-        try:
-            return self.to_excel(self.evaluate(args))
-        except Exception as exc:  # the layer's promise: an error value, never an exception
-            return _failure(self.name, exc)
-
-    def reasons(self, *args):
-        try:
-            return self.to_reasons(self.evaluate(args))
-        except Exception as exc:
-            return _fit(_failure(self.name, exc).reason)
 
     # -- evaluation ------------------------------------------------------------------------
     def evaluate(self, args) -> Evaluated:
