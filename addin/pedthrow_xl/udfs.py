@@ -1,17 +1,19 @@
 """Excel functions (xlwings UDFs) over the pedthrow core.
 
-Each Excel function is a ``def`` of its Excel name below, with xlwings' decorators written
-out as xlwings documents them: ``@xw.func`` (its category in the function wizard), one
-``@xw.arg(name, doc=...)`` per argument (the argument's wizard text, and ``ndim=2,
-err_to_str=True``: a cell or a range arrives as a 2-D list, an error cell as its text, so
-that ``#N/A`` in an input is never mistaken for an empty cell). The function's docstring is
-its one-line description in the wizard (xlwings takes ``__doc__``; Excel allows 255
-characters), so the numpydoc account of each function -- parameters with units and valid
-ranges, what it returns, the core function and equations it calls -- is the comment block
-above its decorators (``inspect.getcomments`` reads it).
+Each Excel function is a ``def`` of its Excel name below, registered by ``@_excel(...)``
+from the table of its arguments: that applies xlwings' decorators as xlwings documents them,
+``@xw.func`` (its category in the function wizard) and one ``@xw.arg(name, doc=...)`` per
+argument (the argument's wizard text, and ``ndim=2, err_to_str=True``: a cell or a range
+arrives as a 2-D list, an error cell as its text, so that ``#N/A`` in an input is never
+mistaken for an empty cell), after checking that the def's arguments are the table's, in
+order. The function's docstring is its one-line description in the wizard (xlwings takes
+``__doc__``; Excel allows 255 characters), so the numpydoc account of each function --
+parameters with units and valid ranges, what it returns, the core function and equations it
+calls -- is the comment block above its decorator (``inspect.getcomments`` reads it).
 
 The shared parts are tables and one engine, called from each body: the argument texts are
-the :class:`~pedthrow_xl._engine.Param` objects below (``THROW.doc`` ...), and each body
+the :class:`~pedthrow_xl._engine.Param` objects below (``THROW.doc`` ...), an engine's
+``params`` are its function's table (``@_excel(*_E["THROW_DISTANCE"].params)``), and each body
 hands its arguments, in order, to an engine object (:class:`~pedthrow_xl._engine.Udf` and
 its variants, in ``ENGINES``) that reads the cells (:mod:`pedthrow_xl._cells`), broadcasts
 them as Excel does, converts units, calls the core with ``errors="report"`` and returns per
@@ -67,6 +69,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import inspect
 import math
 from typing import NamedTuple
 
@@ -100,6 +103,23 @@ ONE_CELL = {"err_to_str": True}
 """xlwings' conversion of a single-cell argument (the headers' and PEDTHROW_REASON's name):
 the value itself, an error cell as its text (xlwings would otherwise pass None, and an
 ``#N/A`` would read as a blank cell)."""
+
+
+
+def _excel(*params: Param, cells: dict = CELLS):
+    """xlwings' decorators of one Excel function, from the table of its arguments:
+    ``@xw.func(category=CATEGORY)`` and, for each of ``params`` (the def's arguments, in its
+    order: checked), ``@xw.arg(name, doc=..., **cells)``. Returns the function itself."""
+    def register(function):
+        names = list(inspect.signature(function).parameters)
+        if names != [p.name for p in params]:
+            raise TypeError(f"{function.__name__}: the def's arguments {names} are not those "
+                            f"of its table {[p.name for p in params]}")
+        for param in reversed(params):  # as the decorators written out apply, the last first
+            function = xw.arg(param.name, doc=param.doc, **cells)(function)
+        return xw.func(category=CATEGORY)(function)
+
+    return register
 
 _WRAP, _FWD = pt.PRESETS["wrap"], pt.PRESETS["forward"]
 _LENGTH = "m, or ft with units \"mph\""
@@ -432,19 +452,7 @@ _E = ENGINES
 # The throw s_p per cell of the broadcast arguments, m (ft with "mph").
 #
 # Calls pedthrow.throw_distance: flight and slide, Eqs 1-10, x_L of Fig 3.
-@xw.func(category=CATEGORY)
-@xw.arg("speed", doc=SPEED.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["THROW_DISTANCE"].params)
 def THROW_DISTANCE(speed, collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None,
                    x_L=None, m_c=None, m_p=None, mu=None, units=None):
     ("Pedestrian throw distance from vehicle impact speed, Brach & Han throw model Eqs 1-10 "
@@ -465,19 +473,7 @@ def THROW_DISTANCE(speed, collision=None, theta=None, h=None, f_p=None, alpha=No
 # THROW_DISTANCE(VEHICLE_SPEED(s)) = s.
 #
 # Calls pedthrow.vehicle_speed: Eqs 1-10 solved for v_c0 (Newton, bracketed).
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["VEHICLE_SPEED"].params)
 def VEHICLE_SPEED(throw, collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None,
                   x_L=None, m_c=None, m_p=None, mu=None, units=None):
     ("Vehicle impact speed from pedestrian throw distance: the exact inverse of THROW_DISTANCE "
@@ -501,20 +497,7 @@ def VEHICLE_SPEED(throw, collision=None, theta=None, h=None, f_p=None, alpha=Non
 #
 # Calls pedthrow.throw_components: Eqs 2-10 (t_R Eq 3, R Eq 4, s Eq 10, v_p0 Eq 2), and
 # pedthrow.speed_conditioning at the throw.
-@xw.func(category=CATEGORY)
-@xw.arg("speed", doc=SPEED.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("throw_uncertainty", doc=THROW_UNCERTAINTY.doc, **CELLS)
+@_excel(*_E["THROW_DETAILS"].params)
 def THROW_DETAILS(speed, collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None,
                   x_L=None, m_c=None, m_p=None, mu=None, units=None, throw_uncertainty=None):
     ("One row per speed: t_R (s), R, s, x_L, v_p0, stuck, Eqs 1-10; then dv/ds_p and the "
@@ -539,20 +522,7 @@ def THROW_DETAILS(speed, collision=None, theta=None, h=None, f_p=None, alpha=Non
 # throw does not determine the speed (dv_c0/ds_p > 100 m/s per m).
 #
 # Calls pedthrow.speed_conditioning: the inverse of Eqs 1-10 and the kernel's ds_p/dv_c0.
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("throw_uncertainty", doc=THROW_UNCERTAINTY.doc, **CELLS)
+@_excel(*_E["SPEED_CONDITIONING"].params)
 def SPEED_CONDITIONING(throw, collision=None, theta=None, h=None, f_p=None, alpha=None,
                        phi=None, x_L=None, m_c=None, m_p=None, mu=None, units=None,
                        throw_uncertainty=None):
@@ -572,10 +542,7 @@ def SPEED_CONDITIONING(throw, collision=None, theta=None, h=None, f_p=None, alph
 # Returns
 # -------
 # f_eq per cell, dimensionless. Calls pedthrow.feq, Eq 13.
-@xw.func(category=CATEGORY)
-@xw.arg("speed", doc=SPEED.doc, **CELLS)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["FEQ"].params)
 def FEQ(speed, throw, units=None):
     "Throw-distance drag index f_eq = v^2 / (2 g s_p), Eq 13, dimensionless."
     return _E["FEQ"](speed, throw, units)
@@ -591,11 +558,7 @@ def FEQ(speed, throw, units=None):
 # Returns
 # -------
 # f_p per cell, dimensionless. Calls pedthrow.hill_fp, Eq 21 (Eq 20 solved for f_p).
-@xw.func(category=CATEGORY)
-@xw.arg("release_speed", doc=RELEASE_SPEED.doc, **CELLS)
-@xw.arg("slide", doc=SLIDE.doc, **CELLS)
-@xw.arg("height", doc=HEIGHT.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["HILL_FP"].params)
 def HILL_FP(release_speed, slide, height=None, units=None):
     ("Hill's sliding-test drag factor corrected for the impact with the ground, Eq 21, "
      "dimensionless (release horizontal from height, default 0.1 m).")
@@ -611,10 +574,7 @@ def HILL_FP(release_speed, slide, height=None, units=None):
 # Returns
 # -------
 # f_p per cell, dimensionless. Calls pedthrow.hill_drag, Eq 19.
-@xw.func(category=CATEGORY)
-@xw.arg("release_speed", doc=RELEASE_SPEED.doc, **CELLS)
-@xw.arg("slide", doc=SLIDE.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["HILL_DRAG"].params)
 def HILL_DRAG(release_speed, slide, units=None):
     "Hill's uncorrected drag factor f_p = v^2 / (2 g s), Eq 19, dimensionless."
     return _E["HILL_DRAG"](release_speed, slide, units)
@@ -630,15 +590,7 @@ def HILL_DRAG(release_speed, slide, units=None):
 # A per cell: m/s per sqrt(m), km/h per sqrt(m) or mph per sqrt(ft).
 #
 # Calls pedthrow.reconstruction_coefficients (A of Eq 18, the form of Eq 15).
-@xw.func(category=CATEGORY)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["RECON_A"].params)
 def RECON_A(collision=None, theta=None, h=None, f_p=None, alpha=None, m_c=None, m_p=None,
             units=None):
     ("Reconstruction coefficient A of v = A sqrt(s_p - B), Eqs 15 and 18 (flat road, mu = f_p), "
@@ -655,13 +607,7 @@ def RECON_A(collision=None, theta=None, h=None, f_p=None, alpha=None, m_c=None, 
 # Returns
 # -------
 # B per cell, m (ft). Calls pedthrow.reconstruction_coefficients, Eq 16.
-@xw.func(category=CATEGORY)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("speed", doc=OPTIONAL_SPEED.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["RECON_B"].params)
 def RECON_B(collision=None, h=None, f_p=None, x_L=None, speed=None, units=None):
     ("Reconstruction coefficient B = x_L + f_p h of v = A sqrt(s_p - B), Eq 16 (m or ft). Wrap "
      "with x_L blank: x_L of Fig 3 at speed.")
@@ -677,10 +623,7 @@ def RECON_B(collision=None, h=None, f_p=None, x_L=None, speed=None, units=None):
 # Returns
 # -------
 # v per cell, speed unit of units. Calls pedthrow.index_speed, Eq 12.
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("coefficients", doc=COEFFICIENTS.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["INDEX_SPEED"].params)
 def INDEX_SPEED(throw, coefficients=None, units=None):
     ("Vehicle speed of the empirical throw-distance index s_p = c1 (v + c2)^2, Eq 12 solved "
      "for v (m/s, km/h or mph).")
@@ -696,10 +639,7 @@ def INDEX_SPEED(throw, coefficients=None, units=None):
 # Returns
 # -------
 # s_p per cell, m (ft). Calls pedthrow.index_throw_distance, Eq 12.
-@xw.func(category=CATEGORY)
-@xw.arg("speed", doc=SPEED.doc, **CELLS)
-@xw.arg("coefficients", doc=COEFFICIENTS.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["INDEX_THROW"].params)
 def INDEX_THROW(speed, coefficients=None, units=None):
     "Throw distance of the empirical index s_p = c1 (v + c2)^2, Eq 12."
     return _E["INDEX_THROW"](speed, coefficients, units)
@@ -715,11 +655,7 @@ def INDEX_THROW(speed, coefficients=None, units=None):
 # Returns
 # -------
 # The launch speed per cell, speed unit of units. Calls pedthrow.searle_min_speed.
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("h", doc=SEARLE_H.doc, **CELLS)
-@xw.arg("mu", doc=SEARLE_MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["SEARLE_MIN"].params)
 def SEARLE_MIN(throw, h=None, mu=None, units=None):
     ("Searle's minimum pedestrian launch speed for a throw, sqrt(2 mu g (s - mu H) / "
      "(1 + mu^2)) (m/s, km/h or mph).")
@@ -727,11 +663,7 @@ def SEARLE_MIN(throw, h=None, mu=None, units=None):
 
 
 # Parameters and returns as SEARLE_MIN. Calls pedthrow.searle_max_speed.
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=THROW.doc, **CELLS)
-@xw.arg("h", doc=SEARLE_H.doc, **CELLS)
-@xw.arg("mu", doc=SEARLE_MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["SEARLE_MAX"].params)
 def SEARLE_MAX(throw, h=None, mu=None, units=None):
     ("Searle's maximum pedestrian launch speed for a throw, sqrt(2 mu g (s - mu H)), at "
      "launch angle 0 (m/s, km/h or mph).")
@@ -749,22 +681,7 @@ def SEARLE_MAX(throw, h=None, mu=None, units=None):
 # Returns
 # -------
 # d per cell, m (ft). Calls pedthrow.rest_separation, Eq 11.
-@xw.func(category=CATEGORY)
-@xw.arg("speed", doc=SPEED.doc, **CELLS)
-@xw.arg("s_1", doc=S_1.doc, **CELLS)
-@xw.arg("a_2", doc=A_2.doc, **CELLS)
-@xw.arg("throw", doc=OPTIONAL_THROW.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["REST_GAP"].params)
 def REST_GAP(speed, s_1=None, a_2=None, throw=None, collision=None, theta=None, h=None,
              f_p=None, alpha=None, phi=None, x_L=None, m_c=None, m_p=None, mu=None,
              units=None):
@@ -781,18 +698,7 @@ def REST_GAP(speed, s_1=None, a_2=None, throw=None, collision=None, theta=None, 
 # Returns
 # -------
 # s_p at v_c0 = 0 per cell, m (ft). Calls pedthrow.minimum_throw (Eqs 1-10 at v_c0 = 0).
-@xw.func(category=CATEGORY)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("f_p", doc=F_P.doc, **CELLS)
-@xw.arg("alpha", doc=ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("mu", doc=MU.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
+@_excel(*_E["MIN_THROW"].params)
 def MIN_THROW(collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None, x_L=None,
               m_c=None, m_p=None, mu=None, units=None):
     ("Shortest throw the model gives for these parameters (the body dropped at speed 0): "
@@ -816,24 +722,7 @@ def MIN_THROW(collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None
 # One row per case: low, median and high impact speed, speed unit of units.
 #
 # Calls pedthrow.speed_range (Monte Carlo of pedthrow.vehicle_speed, Fig 6).
-@xw.func(category=CATEGORY)
-@xw.arg("throw", doc=RANGE_THROW.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=RANGE_MODEL[1].doc, **CELLS)
-@xw.arg("h", doc=RANGE_MODEL[2].doc, **CELLS)
-@xw.arg("f_p", doc=RANGE_MODEL[3].doc, **CELLS)
-@xw.arg("alpha", doc=RANGE_MODEL[4].doc, **CELLS)
-@xw.arg("phi", doc=RANGE_MODEL[5].doc, **CELLS)
-@xw.arg("x_L", doc=RANGE_MODEL[6].doc, **CELLS)
-@xw.arg("m_c", doc=RANGE_MODEL[7].doc, **CELLS)
-@xw.arg("m_p", doc=RANGE_MODEL[8].doc, **CELLS)
-@xw.arg("mu", doc=RANGE_MODEL[9].doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("samples", doc=SAMPLES.doc, **CELLS)
-@xw.arg("seed", doc=SEED.doc, **CELLS)
-@xw.arg("preset", doc=PRESET.doc, **CELLS)
-@xw.arg("low_percentile", doc=LOW_PERCENTILE.doc, **CELLS)
-@xw.arg("high_percentile", doc=HIGH_PERCENTILE.doc, **CELLS)
+@_excel(*_E["SPEED_RANGE"].params)
 def SPEED_RANGE(throw, collision=None, theta=None, h=None, f_p=None, alpha=None, phi=None,
                 x_L=None, m_c=None, m_p=None, mu=None, units=None, samples=None, seed=None,
                 preset=None, low_percentile=None, high_percentile=None):
@@ -860,20 +749,7 @@ def SPEED_RANGE(throw, collision=None, theta=None, h=None, f_p=None, alpha=None,
 #
 # Calls pedthrow.fit_test_data: Eq 22 (fit_throw_model), Eq 23 with Eq 24's check
 # (fit_reconstruction), Eq 13 (fit_feq).
-@xw.func(category=CATEGORY)
-@xw.arg("speeds", doc=SPEEDS.doc, **CELLS)
-@xw.arg("throws", doc=THROWS.doc, **CELLS)
-@xw.arg("collision", doc=FIT_COLLISION.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("theta", doc=FIT_THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("alpha", doc=FIT_ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("f_p_min", doc=F_P_MIN.doc, **CELLS)
-@xw.arg("f_p_max", doc=F_P_MAX.doc, **CELLS)
+@_excel(*_E["THROW_FIT"].params)
 def THROW_FIT(speeds, throws, collision=None, units=None, theta=None, h=None, alpha=None,
               phi=None, x_L=None, m_c=None, m_p=None, f_p_min=None, f_p_max=None):
     ("Fits the throw model to test data (speeds, throws), Eqs 22 (f_p, theta or alpha), 23 (A, "
@@ -885,20 +761,7 @@ def THROW_FIT(speeds, throws, collision=None, units=None, theta=None, h=None, al
 
 # Parameters as THROW_FIT. Returns a column of texts (<= 255 characters each), "" when
 # there is no note, or THROW_FIT's whole-call error.
-@xw.func(category=CATEGORY)
-@xw.arg("speeds", doc=SPEEDS.doc, **CELLS)
-@xw.arg("throws", doc=THROWS.doc, **CELLS)
-@xw.arg("collision", doc=FIT_COLLISION.doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("theta", doc=FIT_THETA.doc, **CELLS)
-@xw.arg("h", doc=H.doc, **CELLS)
-@xw.arg("alpha", doc=FIT_ALPHA.doc, **CELLS)
-@xw.arg("phi", doc=PHI.doc, **CELLS)
-@xw.arg("x_L", doc=X_L.doc, **CELLS)
-@xw.arg("m_c", doc=M_C.doc, **CELLS)
-@xw.arg("m_p", doc=M_P.doc, **CELLS)
-@xw.arg("f_p_min", doc=F_P_MIN.doc, **CELLS)
-@xw.arg("f_p_max", doc=F_P_MAX.doc, **CELLS)
+@_excel(*_E["THROW_FIT_NOTES"].params)
 def THROW_FIT_NOTES(speeds, throws, collision=None, units=None, theta=None, h=None, alpha=None,
                     phi=None, x_L=None, m_c=None, m_p=None, f_p_min=None, f_p_max=None):
     ("Notes on THROW_FIT's figures (same arguments), one per cell in a column: a parameter at "
@@ -1068,28 +931,7 @@ ENGINES.update({udf.name: udf for udf in (
 #
 # Calls pedthrow.reconstruct_from (pedthrow.reconstruct: importance sampling of the exact
 # posterior of Eqs 1-11 given the evidence).
-@xw.func(category=CATEGORY)
-@xw.arg("evidence", doc=EVIDENCE_RANGE.doc, **CELLS)
-@xw.arg("percentile", doc=PERCENTILE.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=RANGE_MODEL[1].doc, **CELLS)
-@xw.arg("h", doc=RANGE_MODEL[2].doc, **CELLS)
-@xw.arg("f_p", doc=RANGE_MODEL[3].doc, **CELLS)
-@xw.arg("alpha", doc=RANGE_MODEL[4].doc, **CELLS)
-@xw.arg("phi", doc=RANGE_MODEL[5].doc, **CELLS)
-@xw.arg("x_L", doc=RANGE_MODEL[6].doc, **CELLS)
-@xw.arg("m_c", doc=RANGE_MODEL[7].doc, **CELLS)
-@xw.arg("m_p", doc=RANGE_MODEL[8].doc, **CELLS)
-@xw.arg("mu", doc=RANGE_MODEL[9].doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("samples", doc=RECONSTRUCT_SAMPLES.doc, **CELLS)
-@xw.arg("seed", doc=SEED.doc, **CELLS)
-@xw.arg("preset", doc=PRESET.doc, **CELLS)
-@xw.arg("impact_point_sd", doc=IMPACT_POINT_SD.doc, **CELLS)
-@xw.arg("speed_prior_low", doc=SPEED_PRIOR_LOW.doc, **CELLS)
-@xw.arg("speed_prior_high", doc=SPEED_PRIOR_HIGH.doc, **CELLS)
-@xw.arg("a_2", doc=EVIDENCE_A_2.doc, **CELLS)
-@xw.arg("s_1", doc=EVIDENCE_S_1.doc, **CELLS)
+@_excel(*_E["RECONSTRUCT_SPEED"].params)
 def RECONSTRUCT_SPEED(evidence, percentile=None, collision=None, theta=None, h=None, f_p=None,
                       alpha=None, phi=None, x_L=None, m_c=None, m_p=None, mu=None, units=None,
                       samples=None, seed=None, preset=None, impact_point_sd=None,
@@ -1119,29 +961,7 @@ def RECONSTRUCT_SPEED(evidence, percentile=None, collision=None, theta=None, h=N
 #
 # Calls pedthrow.reconstruct_from (Posterior.percentile, .ess, .pareto_k, .impact_point,
 # .conflicts).
-@xw.func(category=CATEGORY)
-@xw.arg("evidence", doc=EVIDENCE_RANGE.doc, **CELLS)
-@xw.arg("collision", doc=COLLISION.doc, **CELLS)
-@xw.arg("theta", doc=RANGE_MODEL[1].doc, **CELLS)
-@xw.arg("h", doc=RANGE_MODEL[2].doc, **CELLS)
-@xw.arg("f_p", doc=RANGE_MODEL[3].doc, **CELLS)
-@xw.arg("alpha", doc=RANGE_MODEL[4].doc, **CELLS)
-@xw.arg("phi", doc=RANGE_MODEL[5].doc, **CELLS)
-@xw.arg("x_L", doc=RANGE_MODEL[6].doc, **CELLS)
-@xw.arg("m_c", doc=RANGE_MODEL[7].doc, **CELLS)
-@xw.arg("m_p", doc=RANGE_MODEL[8].doc, **CELLS)
-@xw.arg("mu", doc=RANGE_MODEL[9].doc, **CELLS)
-@xw.arg("units", doc=UNITS.doc, **CELLS)
-@xw.arg("samples", doc=RECONSTRUCT_SAMPLES.doc, **CELLS)
-@xw.arg("seed", doc=SEED.doc, **CELLS)
-@xw.arg("preset", doc=PRESET.doc, **CELLS)
-@xw.arg("impact_point_sd", doc=IMPACT_POINT_SD.doc, **CELLS)
-@xw.arg("speed_prior_low", doc=SPEED_PRIOR_LOW.doc, **CELLS)
-@xw.arg("speed_prior_high", doc=SPEED_PRIOR_HIGH.doc, **CELLS)
-@xw.arg("a_2", doc=EVIDENCE_A_2.doc, **CELLS)
-@xw.arg("s_1", doc=EVIDENCE_S_1.doc, **CELLS)
-@xw.arg("low_percentile", doc=LOW_PERCENTILE.doc, **CELLS)
-@xw.arg("high_percentile", doc=HIGH_PERCENTILE.doc, **CELLS)
+@_excel(*_E["RECONSTRUCT_DETAILS"].params)
 def RECONSTRUCT_DETAILS(evidence, collision=None, theta=None, h=None, f_p=None, alpha=None,
                         phi=None, x_L=None, m_c=None, m_p=None, mu=None, units=None,
                         samples=None, seed=None, preset=None, impact_point_sd=None,
@@ -1158,26 +978,16 @@ def RECONSTRUCT_DETAILS(evidence, collision=None, theta=None, h=None, f_p=None, 
 
 # units, low_percentile, high_percentile : as RECONSTRUCT_DETAILS. Returns one row of its
 # 8 labels, with the units of units.
-@xw.func(category=CATEGORY)
-@xw.arg("units", doc=UNITS.doc, **ONE_CELL)
-@xw.arg("low_percentile", doc=LOW_PERCENTILE.doc, **ONE_CELL)
-@xw.arg("high_percentile", doc=HIGH_PERCENTILE.doc, **ONE_CELL)
+@_excel(UNITS, LOW_PERCENTILE, HIGH_PERCENTILE, cells=ONE_CELL)
 def RECONSTRUCT_DETAILS_HEADER(units=None, low_percentile=None, high_percentile=None):
     ("Column headers of RECONSTRUCT_DETAILS with its percentiles and the units of units: one "
      "row of eight texts.")
-    values = _single_cells((units, UNITS), (low_percentile, LOW_PERCENTILE),
-                           (high_percentile, HIGH_PERCENTILE))
-    if isinstance(values, ExcelError):
-        return values
-    units, low, high = values
-    try:
-        low, _, high = _percentiles(low, high)
-    except ValueError as exc:
-        return num_error(str(exc))
-    system = UNIT_SYSTEMS[units or "m/s"]
-    speed, length = system["speed"], system["length"]
-    return [[f"low {low:g} % [{speed}]", f"median [{speed}]", f"high {high:g} % [{speed}]",
-             "effective draws (ESS)", "Pareto k", f"impact point offset [{length}]",
+    found = _percentile_labels(units, low_percentile, high_percentile)
+    if isinstance(found, ExcelError):
+        return found
+    system, speeds = found
+    length = system["length"]
+    return [[*speeds, "effective draws (ESS)", "Pareto k", f"impact point offset [{length}]",
              f"impact point sd [{length}]", "conflicts"]]
 
 
@@ -1209,7 +1019,7 @@ def PEDTHROW_REASON(function_name, *args):
 
 
 # Returns pedthrow.__version__.
-@xw.func(category=CATEGORY)
+@_excel()
 def PEDTHROW_VERSION():
     "Version of the pedthrow model behind these functions (quote it with the results)."
     return pt.__version__
@@ -1228,6 +1038,23 @@ def _single_cells(*pairs):
     return values
 
 
+def _percentile_labels(units, low_percentile, high_percentile):
+    """``(unit system, labels)`` of the speeds at a range's low, median and high percentiles
+    (SPEED_RANGE_HEADER, RECONSTRUCT_DETAILS_HEADER), or the ExcelError of a bad cell."""
+    values = _single_cells((units, UNITS), (low_percentile, LOW_PERCENTILE),
+                           (high_percentile, HIGH_PERCENTILE))
+    if isinstance(values, ExcelError):
+        return values
+    units, low, high = values
+    try:
+        low, _, high = _percentiles(low, high)
+    except ValueError as exc:
+        return num_error(str(exc))
+    system = UNIT_SYSTEMS[units or "m/s"]
+    speed = system["speed"]
+    return system, [f"low {low:g} % [{speed}]", f"median [{speed}]", f"high {high:g} % [{speed}]"]
+
+
 def _conditioning_labels(system) -> list[str]:
     length, speed = system["length"], system["speed"]
     return [f"dv/ds_p [{speed} per {length}]", f"speed at throw-u [{speed}]",
@@ -1236,8 +1063,7 @@ def _conditioning_labels(system) -> list[str]:
 
 # units : "m/s", "km/h" or "mph". Returns one row: t_R [s], R, s, x_L, v_p0, stuck,
 # dv/ds_p, the speeds at throw - u and + u.
-@xw.func(category=CATEGORY)
-@xw.arg("units", doc=UNITS.doc, **ONE_CELL)
+@_excel(UNITS, cells=ONE_CELL)
 def THROW_DETAILS_HEADER(units=None):
     "Column headers of THROW_DETAILS, with the units of units: one row of nine texts."
     values = _single_cells((units, UNITS))
@@ -1251,8 +1077,7 @@ def THROW_DETAILS_HEADER(units=None):
 
 # units : "m/s", "km/h" or "mph". Returns one row: speed, dv/ds_p, the speeds at throw - u
 # and + u.
-@xw.func(category=CATEGORY)
-@xw.arg("units", doc=UNITS.doc, **ONE_CELL)
+@_excel(UNITS, cells=ONE_CELL)
 def SPEED_CONDITIONING_HEADER(units=None):
     "Column headers of SPEED_CONDITIONING, with the units of units: one row of four texts."
     values = _single_cells((units, UNITS))
@@ -1263,24 +1088,12 @@ def SPEED_CONDITIONING_HEADER(units=None):
 
 
 # units, low_percentile, high_percentile : as SPEED_RANGE. Returns one row of 3 labels.
-@xw.func(category=CATEGORY)
-@xw.arg("units", doc=UNITS.doc, **ONE_CELL)
-@xw.arg("low_percentile", doc=LOW_PERCENTILE.doc, **ONE_CELL)
-@xw.arg("high_percentile", doc=HIGH_PERCENTILE.doc, **ONE_CELL)
+@_excel(UNITS, LOW_PERCENTILE, HIGH_PERCENTILE, cells=ONE_CELL)
 def SPEED_RANGE_HEADER(units=None, low_percentile=None, high_percentile=None):
     ("Column headers of SPEED_RANGE with its percentiles and the speed unit of units: one row "
      "of three texts.")
-    values = _single_cells((units, UNITS), (low_percentile, LOW_PERCENTILE),
-                           (high_percentile, HIGH_PERCENTILE))
-    if isinstance(values, ExcelError):
-        return values
-    units, low, high = values
-    try:
-        low, _, high = _percentiles(low, high)
-    except ValueError as exc:
-        return num_error(str(exc))
-    speed = UNIT_SYSTEMS[units or "m/s"]["speed"]
-    return [[f"low {low:g} % [{speed}]", f"median [{speed}]", f"high {high:g} % [{speed}]"]]
+    found = _percentile_labels(units, low_percentile, high_percentile)
+    return found if isinstance(found, ExcelError) else [found[1]]
 
 
 def _unit_label(key: str, kind: str, system) -> str:
@@ -1292,9 +1105,7 @@ def _unit_label(key: str, kind: str, system) -> str:
 
 
 # collision, units : as THROW_FIT. Returns one row of 23 labels with their units.
-@xw.func(category=CATEGORY)
-@xw.arg("collision", doc=FIT_COLLISION.doc, **ONE_CELL)
-@xw.arg("units", doc=UNITS.doc, **ONE_CELL)
+@_excel(FIT_COLLISION, UNITS, cells=ONE_CELL)
 def THROW_FIT_HEADER(collision=None, units=None):
     ("Column headers of THROW_FIT for collision (its fitted pair) with the units of units: one "
      "row of 23 texts.")
