@@ -60,6 +60,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._docstrings import filler
 from ._rules import CONDITIONING_RULE
 from ._sampling import (
     _as_sampled,
@@ -115,6 +116,19 @@ as truncating does (the 5th percentile is at worst the 4.9th or the 5.1th)."""
 # one more parameter random does not change the draws of the others.
 _STREAMS = ("s_p", *MODEL_PARAMETERS)
 _TINY = float(np.finfo(float).tiny)
+
+_fill = filler(spread_parameters="""\
+collision : {"wrap", "forward"}, default "wrap"
+    Preset of the parameters given as ``None``.
+theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
+    Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
+    :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
+    inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
+    draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
+g : float, optional
+    Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).""")
+"""The docstring texts of the ranges (:mod:`pedthrow._docstrings`): the model's parameters as
+numbers or spreads."""
 
 
 FIG6_SPREADS = MappingProxyType({"f_p": Normal(0.80, 0.20), "theta": Normal(4.21, 0.80)})
@@ -236,6 +250,34 @@ def _solve_in_chunks(s_p, collision: str, params: dict, n: int):
     return speeds, ill
 
 
+def _nominal_case(s_p, collision: str, given: dict):
+    """A range's case at its nominal values: ``(nominal, spreads, deterministic)``, the fixed
+    values with the nominal ones in place of the spreads (``s_p`` among them), the spreads by
+    name and the speed at the nominal values; refused without a spread."""
+    nominal, spreads = _split(s_p, given)
+    deterministic = vehicle_speed(nominal["s_p"], collision=collision,
+                                  **{name: nominal[name] for name in given})
+    _require_a_spread(spreads)
+    return nominal, spreads, deterministic
+
+
+def _solve_sample(what: str, drawn: dict, nominal: dict, collision: str, n: int):
+    """The speeds of a range's n draws (``drawn`` by name, the others at ``nominal``):
+    ``(sampled, speeds, ill_conditioned)``, every draw's speed (NaN where the throw does not
+    determine it), the speeds kept and how many were left out. A draw outside the model's
+    domain is refused as ``what`` leaving it, blaming the draw's own parameters."""
+    params = {name: drawn.get(name, value) for name, value in nominal.items() if name != "s_p"}
+    try:
+        sampled, ill = _solve_in_chunks(drawn.get("s_p", nominal["s_p"]), collision, params, n)
+        speeds, ill_conditioned = _without_ill(sampled, ill, n)
+    except DomainError as exc:
+        raise DomainError(
+            f"{what} leaves the model's domain: {exc}; narrow or truncate the spreads",
+            parameter=exc.parameter, related=exc.related, value=exc.value, valid=exc.valid,
+        ) from None
+    return sampled, speeds, ill_conditioned
+
+
 def _draws_error(why: Reason, count: int, n: int, extra: str = "") -> DomainError:
     return DomainError(f"{why} ({count} of {n} draws{extra})", parameter=why.parameter,
                        related=why.related, valid=why.valid)
@@ -287,6 +329,7 @@ def _check_range_percentiles(percentiles) -> tuple[float, ...]:
     return qs
 
 
+@_fill
 def speed_range(
     s_p,
     *,
@@ -318,15 +361,7 @@ def speed_range(
     s_p : float or distribution
         Measured throw distance, [m]; >= 0 (a distribution: inside s_p >= 0) and at least the
         model's minimum throw for every draw.
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset of the parameters given as ``None``.
-    theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
-        Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
-        :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
-        inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
-        draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
-    g : float, optional
-        Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).
+    {spread_parameters}
     n : int, default 100000
         Number of samples, 1 <= n <= 10^7 (:data:`MAX_SAMPLES`). The percentiles' sampling
         error falls as 1/sqrt(n); 10^5 gives the 5th/95th percentiles to about 0.1 % of the
@@ -366,10 +401,7 @@ def speed_range(
     s_p` exactly (Eqs 1-10), so the range holds on a grade and in the sticking regime. See
     docs/model.md, 'Speed ranges: the Fig 6 spreads'.
 
-    References
-    ----------
-    .. [1] R. M. Brach and I. Han, "Throw Model for Frontal Pedestrian Collisions", SAE
-       Technical Paper 2001-01-0898, 2001. https://doi.org/10.4271/2001-01-0898
+    {references_brach_han}
 
     Examples
     --------
@@ -393,10 +425,7 @@ def speed_range(
     qs = _check_range_percentiles(percentiles)
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
-    nominal, spreads = _split(s_p, given)
-    nominal_s_p = nominal.pop("s_p")
-    deterministic = vehicle_speed(nominal_s_p, collision=collision, **nominal)
-    _require_a_spread(spreads)
+    nominal, spreads, deterministic = _nominal_case(s_p, collision, given)
 
     drawn = {}
     truncated = {}
@@ -405,18 +434,8 @@ def speed_range(
             drawn[name], redrawn = _draw(name, spreads[name], n, seed)
             if redrawn:
                 truncated[name] = redrawn
-    params = {name: drawn.get(name, nominal[name]) for name in given}
-    s_draw = drawn.get("s_p", nominal_s_p)
-    try:
-        sampled, ill = _solve_in_chunks(s_draw, collision, params, n)
-        speeds, ill_conditioned = _without_ill(sampled, ill, n)
-    except DomainError as exc:
-        # The same parameters to blame as the draw's own refusal.
-        raise DomainError(
-            f"the Monte Carlo sample leaves the model's domain: {exc}; narrow or truncate "
-            "the spreads",
-            parameter=exc.parameter, related=exc.related, value=exc.value, valid=exc.valid,
-        ) from None
+    sampled, speeds, ill_conditioned = _solve_sample(
+        "the Monte Carlo sample", drawn, nominal, collision, n)
     kept = speeds.size
     shift = float(speeds[0])
     deviation = speeds - shift  # moments of shifted data: exact when all speeds agree
@@ -518,6 +537,7 @@ _SENSITIVITY_ORDER = ("s_p", "theta", "phi", "h", "f_p", "mu", "alpha", "m_c", "
 _STEP = 6e-6  # ~ cube root of machine epsilon: balances truncation and rounding error
 
 
+@_fill
 def sensitivity(
     s_p,
     *,
@@ -543,15 +563,7 @@ def sensitivity(
     ----------
     s_p : float or distribution
         Measured throw distance, [m].
-    collision : {"wrap", "forward"}, default "wrap"
-        Preset of the parameters given as ``None``.
-    theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L : float or distribution, optional
-        Each fixed (a number; ``None`` for the preset) or a :class:`Normal`,
-        :class:`TruncatedNormal` or :class:`Uniform`, in the core's units (deg, m, kg, -) and
-        inside the parameter's domain (:data:`PARAMETER_DOMAINS`). ``mu=None`` follows ``f_p``
-        draw by draw; ``x_L`` may also be the fixed :class:`~pedthrow.BilinearXL` model.
-    g : float, optional
-        Acceleration of gravity, [m/s^2], fixed; default 9.81 (pedthrow's value).
+    {spread_parameters}
     levels : (float, float), default (5, 95)
         Percentiles of a distribution taken as the parameter's low and high value, low < high,
         in [0, 100] (``(0, 100)`` gives a Uniform's bounds).
@@ -852,10 +864,7 @@ def speed_range_on_design(
     qs = _check_range_percentiles(percentiles)
     given = dict(theta=theta, phi=phi, h=h, f_p=f_p, mu=mu, alpha=alpha, m_c=m_c, m_p=m_p,
                  x_L=x_L, g=g)
-    nominal, spreads = _split(s_p, given)
-    nominal_s_p = nominal.pop("s_p")
-    deterministic = vehicle_speed(nominal_s_p, collision=collision, **nominal)
-    _require_a_spread(spreads)
+    nominal, spreads, deterministic = _nominal_case(s_p, collision, given)
     columns = _design_columns(design, spreads)
     n = next(iter(columns.values())).size
     drawn, truncated = {}, {}
@@ -863,16 +872,8 @@ def speed_range_on_design(
         drawn[name], outside = _design_values(name, dist, columns[name])
         if outside:
             truncated[name] = outside
-    params = {name: drawn.get(name, nominal[name]) for name in given}
-    s_draw = drawn.get("s_p", nominal_s_p)
-    try:
-        sampled, ill = _solve_in_chunks(s_draw, collision, params, n)
-        speeds, ill_conditioned = _without_ill(sampled, ill, n)
-    except DomainError as exc:
-        raise DomainError(
-            f"the design's sample leaves the model's domain: {exc}; narrow or truncate the "
-            "spreads", parameter=exc.parameter, related=exc.related, value=exc.value,
-            valid=exc.valid) from None
+    sampled, speeds, ill_conditioned = _solve_sample(
+        "the design's sample", drawn, nominal, collision, n)
     at = np.percentile(speeds, qs)
     return SpeedRange(
         low=float(at[int(np.argmin(qs))]),
