@@ -39,7 +39,8 @@ collect_ignore = ["officejs_calls.py"]
 
 ROOT = Path(__file__).resolve().parents[1]
 CORE_TESTS = {
-    "test_bad_input.py", "test_domain.py", "test_equations.py", "test_fitting.py",
+    "test_bad_input.py", "test_docstrings.py", "test_domain.py", "test_equations.py",
+    "test_fitting.py",
     "test_fitting_memory.py", "test_flight_integration.py", "test_inverse.py",
     "test_kernel.py", "test_overflow.py", "test_paper_tables.py", "test_rows_independent.py",
     "test_uncertainty.py", "test_uniqueness.py",
