@@ -124,6 +124,7 @@ from .domain import (
     DomainError,
     FormError,
     as_real,
+    mass_ratio_ok,
     rests_on_grade,
 )
 from .monotonicity import throw_determines_speed
@@ -683,7 +684,7 @@ class _Model:
         pred = np.empty((m, len(self.items)))
         v = X[:, 0]
         p = self.params(X)
-        c = _forward(v, p, self.collision)
+        c = _forward(v, p, self.collision, derivative=slope)
         delta = self.value(X, "delta")
         k = self.item_index
         if "throw" in k:
@@ -691,10 +692,8 @@ class _Model:
         if "ground_contact" in k:
             pred[:, k["ground_contact"]] = c["x_L"] + c["R"] + delta
         if self.vehicle:
-            # Eq 11's pieces (s_p = 0 given: only s_0, s_1 and s_2 are read)
-            mo = vehicle_motion(v, s_1=self.value(X, "s_1"), a_2=self.value(X, "a_2"),
-                                s_p=0.0, collision=self.collision, errors="nan", **p)
-            rest = mo.s_0 + mo.s_1 + mo.s_2
+            rest = _vehicle_travel(v, p, self.value(X, "s_1"), self.value(X, "a_2"),
+                                   c["x_L"], self.collision)
             if "vehicle_rest" in k:
                 np.add(rest, delta, out=pred[:, k["vehicle_rest"]])
             if "rest_gap" in k:
@@ -778,48 +777,89 @@ def _rows(p: dict, rows) -> dict:
     return {n: (x[rows] if np.ndim(x) else x) for n, x in p.items()}
 
 
-def _forward(v, p: dict, collision: str) -> dict:
-    """Eqs 1-10 and ds_p/dv_c0 at speeds ``v`` and parameters ``p`` inside the model's
-    domain (the priors are restricted to it; fixed values are checked once by the public
-    :func:`pedthrow.throw_distance`): the kernel's one pass, with its analytic derivative
-    (the one the inverse's Newton steps use). Non-finite values (an overflow) are refusals."""
+def _forward(v, p: dict, collision: str, derivative: bool = True) -> dict:
+    """Eqs 1-10 and, with ``derivative``, ds_p/dv_c0 at speeds ``v`` and parameters ``p``
+    inside the model's domain (the priors are restricted to it; fixed values are checked
+    once by the public :func:`pedthrow.throw_distance`): the kernel's one pass, with its
+    analytic derivative (the one the inverse's Newton steps use). Non-finite values (an
+    overflow) are refusals."""
     q = resolve_parameters(collision, **p)
-    comps, slope = _kernel.forward(v, q, np.shape(v), components=True, derivative=True)
+    comps = _kernel.forward(v, q, np.shape(v), components=True, derivative=derivative)
+    comps, slope = comps if derivative else (comps, None)
     return {"s_p": comps["s_p"], "x_L": comps["x_L"], "R": comps["R"], "slope": slope}
+
+
+_PLAIN = (2.0**-100, 2.0**100)  # magnitudes Eq 11's few operations keep in the normal range
+
+
+def _vehicle_travel(v, p: dict, s_1, a_2, x_L, collision: str) -> np.ndarray:
+    """s_0 + s_1 + s_2 of Eq 11, the vehicle's travel from the impact to rest, at the draws
+    ``v`` (speeds), ``p`` (model parameters), ``s_1``, ``a_2`` and the kernel's ``x_L`` at
+    v, all inside their domains.
+
+    The arithmetic of :func:`pedthrow.vehicle_motion`, operation for operation, without its
+    per-call validation (the draws are inside the priors' supports, which lie inside the
+    domains; fixed values were checked once): where every input is 0 or of a magnitude
+    between 2**-100 and 2**100, vehicle_motion itself computes in plain floating point, and
+    the result here is bit for bit its result. The rows outside that, or against
+    :data:`pedthrow.domain.MASS_RATIO_RULE` (the one joint rule of Eq 11's inputs no prior
+    restricts), go through vehicle_motion (its scaled arithmetic, its refusals: NaN)."""
+    q = resolve_parameters(collision, **p)
+    m_c, m_p, g = q["m_c"], q["m_p"], q["g"]
+    with np.errstate(all="ignore"):
+        v1 = 1.0 / (m_p / m_c + 1.0) * v  # v'_c0, Eq 3, as vehicle_motion forms it
+        t_0 = x_L / (v1 / 2.0)
+        rest = v * t_0  # s_0
+        rest += s_1
+        rest += v1 * v1 / (2.0 * a_2 * g)  # s_2
+    other = ~np.asarray(mass_ratio_ok(np.asarray(m_c, float), np.asarray(m_p, float)), bool)
+    for x in (v, s_1, a_2, g, m_c, m_p, x_L):  # vehicle_motion's inputs (s_p = 0)
+        x = np.asarray(x, float)
+        if x.min() < _PLAIN[0]:
+            other = other | ((x < _PLAIN[0]) & (x != 0))
+        if x.max() > _PLAIN[1]:
+            other = other | (x > _PLAIN[1])
+    if np.any(other):
+        other = np.broadcast_to(other, rest.shape)
+        rows = np.flatnonzero(other)
+        sub = {name: (x[rows] if np.ndim(x) else x) for name, x in p.items()}
+        mo = vehicle_motion(v[rows], s_1=s_1[rows] if np.ndim(s_1) else s_1,
+                            a_2=a_2[rows] if np.ndim(a_2) else a_2, s_p=0.0,
+                            collision=collision, errors="nan", **sub)
+        rest[rows] = mo.s_0 + mo.s_1 + mo.s_2
+    return rest
 
 
 # -- proposals ----------------------------------------------------------------------------
 
 
-def _lower_times(L: np.ndarray, E: np.ndarray) -> np.ndarray:
+def _lower_times(L: np.ndarray, E: np.ndarray, out=None) -> np.ndarray:
     """L @ E for a lower-triangular d x d matrix L and a d x m block E, by rows (d is a
     dozen at most: a few vector operations, and no threaded BLAS call, which costs more
-    than the arithmetic on a loaded machine)."""
-    out = np.empty_like(E)
+    than the arithmetic on a loaded machine), into ``out`` when given."""
+    out = np.empty_like(E) if out is None else out
+    scratch = np.empty_like(E[0])
     for j in range(L.shape[0]):
         row = out[j]
         np.multiply(E[0], L[j, 0], out=row)
         for k in range(1, j + 1):
-            row += L[j, k] * E[k]
+            row += np.multiply(E[k], L[j, k], out=scratch)
     return out
 
 
-class _StudentT:
-    """Multivariate t with ``T_DF`` degrees of freedom in the proposal coordinates u:
-    location, Cholesky factor of the shape matrix; its covariance is the fitted one widened
-    by ``_WIDEN`` (a pilot's weighted sample understates the spread of its target, and a
-    proposal wider than its target costs little, a narrower one much)."""
+class _Shape:
+    """The fitted shape of the multivariate t proposals of one set of moments, before
+    widening: location, the Cholesky factor of the shape matrix (the fitted covariance times
+    (T_DF - 2)/T_DF) and its inverse, in the proposal coordinates u. The t's widened from
+    one shape (:class:`_StudentT`) differ only by a factor of the shape matrix, so that the
+    squared Mahalanobis distance of a draw in this shape's metric gives every one of their
+    densities at once."""
 
-    kind = "t"
-
-    def __init__(self, mean: np.ndarray, cov: np.ndarray, logs: np.ndarray, tau: bool,
-                 widen: float | None = None):
-        d = mean.size
+    def __init__(self, mean: np.ndarray, cov: np.ndarray, logs: np.ndarray, tau: bool):
         self.mean = mean
         self.logs = logs  # the coordinates the t holds as logarithms
         self.tau = tau  # coordinate 0 is the throw tau (else the speed)
-        self.widen = _WIDEN if widen is None else widen
-        shape = cov * (self.widen * (T_DF - 2) / T_DF)
+        shape = cov * ((T_DF - 2) / T_DF)
         scale = np.sqrt(np.maximum(np.diag(shape), 0.0))
         scale[scale == 0] = 1.0
         corr = shape / scale[:, None] / scale[None, :]
@@ -828,22 +868,78 @@ class _StudentT:
         corr = (V * w) @ V.T
         self.chol = np.linalg.cholesky(corr) * scale[:, None]
         self.inv_chol = np.linalg.inv(self.chol)
+        self.log_det = float(np.log(np.abs(np.diag(self.chol))).sum())
+
+    def distance(self, U) -> np.ndarray:
+        """Squared Mahalanobis distance of the d x m block ``U`` (unwidened)."""
+        Y = _lower_times(self.inv_chol, U - self.mean[:, None])
+        return np.einsum("ij,ij->j", Y, Y)
+
+
+class _StudentT:
+    """Multivariate t with ``T_DF`` degrees of freedom in the proposal coordinates u: a
+    :class:`_Shape` whose covariance is widened ``widen`` times (default ``_WIDEN``: a
+    pilot's weighted sample understates the spread of its target, and a proposal wider than
+    its target costs little, a narrower one much)."""
+
+    kind = "t"
+
+    def __init__(self, shape: _Shape, widen: float | None = None):
+        d = shape.mean.size
+        self.shape = shape
+        self.mean = shape.mean
+        self.logs = shape.logs
+        self.tau = shape.tau
+        self.widen = _WIDEN if widen is None else widen
+        self.chol = shape.chol * math.sqrt(self.widen)
         self.log_norm = (gammaln((T_DF + d) / 2) - gammaln(T_DF / 2)
                          - d / 2 * math.log(T_DF * math.pi)
-                         - np.log(np.abs(np.diag(self.chol))).sum())
+                         - shape.log_det - d / 2 * math.log(self.widen))
 
-    def draw(self, rng, m) -> np.ndarray:
-        """m draws as a d x m block of u."""
-        E = _lower_times(self.chol, rng.standard_normal((self.mean.size, m)))
-        E /= np.sqrt(rng.chisquare(T_DF, m) / T_DF)
+    def draw(self, rng, m, buffers=None):
+        """m draws as a d x m block of u, and their squared Mahalanobis distances in the
+        shape's metric: u = mean + sqrt(widen) L z / sqrt(c / T_DF), z standard normal, c
+        chi-square, so the distance is widen |z|^2 / (c / T_DF), known without inverting L.
+        ``buffers``: a :class:`_Buffers` to draw into (reused from chunk to chunk)."""
+        d = self.mean.size
+        if buffers is None:
+            Z, c, E = rng.standard_normal((d, m)), rng.chisquare(T_DF, m), None
+        else:
+            Z = rng.standard_normal(out=buffers.get("z", (d, m)))
+            # chisquare(T_DF) is 2 standard_gamma(T_DF / 2): the same draws, into a buffer
+            c = rng.standard_gamma(T_DF / 2, out=buffers.get("c", (m,)))
+            c *= 2.0
+            E = buffers.get("u", (d, m))
+        c /= T_DF
+        q = np.einsum("ij,ij->j", Z, Z)
+        q /= c
+        q *= self.widen
+        E = _lower_times(self.chol, Z, E)
+        E /= np.sqrt(c, out=c)
         E += self.mean[:, None]
-        return E
+        return E, q
+
+    def logpdf_at(self, q) -> np.ndarray:
+        """Log density at the squared distances ``q`` in the shape's metric."""
+        return self.log_norm - (T_DF + self.mean.size) / 2 * np.log1p(q / (self.widen * T_DF))
 
     def logpdf(self, U) -> np.ndarray:
         """Log density at the d x m block ``U``."""
-        Y = _lower_times(self.inv_chol, U - self.mean[:, None])
-        q = np.einsum("ij,ij->j", Y, Y)
-        return self.log_norm - (T_DF + self.mean.size) / 2 * np.log1p(q / T_DF)
+        return self.logpdf_at(self.shape.distance(U))
+
+
+class _Buffers:
+    """Float buffers reused from chunk to chunk, by name (cut to the size asked for)."""
+
+    def __init__(self):
+        self._store = {}
+
+    def get(self, name, shape):
+        size = math.prod(shape)
+        buf = self._store.get(name)
+        if buf is None or buf.size < size:
+            buf = self._store[name] = np.empty(size)
+        return buf[:size].reshape(shape)
 
 
 class _Anchor:
@@ -860,7 +956,7 @@ class _Anchor:
 
     def draw(self, rng, m):
         """``(first, X)``: the anchor coordinate (tau or v) and the parameters' columns."""
-        X = np.empty((m, self.model.dim))
+        X = np.empty((m, self.model.dim), order="F")
         for j in range(1, self.model.dim):
             X[:, j] = self.model.coords[j].draw(rng, m)
         first = self.y - self.sd * rng.standard_normal(m)
@@ -884,7 +980,7 @@ class _Prior:
         self.model = model
 
     def draw(self, rng, m):
-        X = np.empty((m, self.model.dim))
+        X = np.empty((m, self.model.dim), order="F")
         for j, c in enumerate(self.model.coords):
             X[:, j] = c.draw(rng, m)
         return X[:, 0].copy(), X
@@ -928,25 +1024,31 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
     X = np.empty((n, model.dim), order="F")
     pred = np.empty((n, len(model.items)))
     log_ratio = np.full(n, -np.inf)
-    log_share = [math.log(c / n) if c else -math.inf for c in counts]
-    live = [(j, c) for j, c in enumerate(components) if counts[j]]
+    live = [(math.log(k / n), c) for c, k in zip(components, counts, strict=True) if k]
     refused = 0
     gap = np.zeros(n, bool)
     keep = keep and throw_z
     s_p_all = np.full(n, np.nan) if keep else None
     slope_all = np.full(n, np.nan) if keep else None
+    buffers = _Buffers()
     at = 0
     for comp, count in zip(components, counts, strict=True):
         for start in range(0, count, _CHUNK):
             m = min(_CHUNK, count - start)
             rows = slice(at, at + m)
             at += m
+            own = None  # a t's own draws in speed coordinates: (distances, u)
             if comp.kind == "t":
-                U = comp.draw(rng, m)
-                Xc = np.empty((m, model.dim))
+                U, q = comp.draw(rng, m, buffers)
+                Xc = np.empty((m, model.dim), order="F")
                 for j in range(model.dim):
-                    Xc[:, j] = np.exp(U[j]) if comp.logs[j] else U[j]
+                    if comp.logs[j]:
+                        np.exp(U[j], out=Xc[:, j])
+                    else:
+                        Xc[:, j] = U[j]
                 first = U[0] if comp.tau else Xc[:, 0]
+                if not comp.tau:
+                    own = (q, U)
             else:
                 first, Xc = comp.draw(rng, m)
             lp_eta = model.log_prior(Xc, start=1)
@@ -964,7 +1066,10 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 X[rows.start + np.flatnonzero(np.isnan(Xc[:, 0])), 0] = 0.0
                 if not ok.size:
                     continue
-                Xc, logp, lp_eta = Xc[ok], logp[ok], lp_eta[ok]
+                Xc = np.take(Xc.T, ok, axis=1).T  # columns kept contiguous
+                logp, lp_eta = logp[ok], lp_eta[ok]
+                if own is not None:
+                    own = (own[0][ok], own[1][:, ok])
             out = rows.start + ok if ok.size < m else rows
             p_c, logslope, s_p, bad = model.evaluate(Xc, slope=throw_z)
             refused += int(np.count_nonzero(bad))
@@ -974,28 +1079,39 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
             # the mixture's density at each draw, in x: every component at the draw (the
             # throw coordinate tau = s_p, the model's throw)
             first = s_p if throw_z else Xc[:, 0]
-            in_gap = np.zeros(Xc.shape[0], bool)
+            in_gap = None
             if throw_z and not comp.tau:
                 # prior draws the throw-coordinate components cannot reach: the inverse
                 # refuses their throw (their density is 0 there)
                 _, in_gap = model.speeds_of(first, Xc, lp_eta)
                 gap[out] = in_gap
             lq_mix = None
-            for j, other in live:
+            distances = {}  # the t's of one shape share their distances (one product)
+            for log_share, other in live:
                 if other.kind == "prior":
-                    lq = logp
+                    lq = logp + log_share
                 else:
                     at_first = first if other.tau else Xc[:, 0]
                     if other.kind == "t":
-                        U = _to_u(Xc, at_first, other.logs)
-                        lq = other.logpdf(U) + _log_jacobian(U, other.logs)
+                        here = distances.get(id(other.shape))
+                        if here is None:
+                            if own is not None and other.shape is comp.shape:
+                                q, U = own  # the draw's own distance: no product
+                            else:
+                                U = _to_u(Xc, at_first, other.logs)
+                                q = other.shape.distance(U)
+                            here = distances[id(other.shape)] = (
+                                q, _log_jacobian(U, other.logs))
+                        lq = other.logpdf_at(here[0])
+                        lq += here[1]
                     else:
                         lq = other.log_density(at_first, Xc, lp_eta)
                     if other.tau:
                         lq += logslope
-                        lq[in_gap] = -np.inf
-                lq = lq + log_share[j]
-                lq_mix = lq if lq_mix is None else np.logaddexp(lq_mix, lq)
+                        if in_gap is not None:
+                            lq[in_gap] = -np.inf
+                    lq += log_share
+                lq_mix = lq if lq_mix is None else np.logaddexp(lq_mix, lq, out=lq_mix)
             with np.errstate(invalid="ignore"):
                 ratio = logp - lq_mix
             ratio[np.isnan(ratio) | bad] = -np.inf
@@ -1006,7 +1122,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
 def _fit(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None,
          widen: float | None = None) -> _StudentT:
     """The t of :func:`_moments`, its covariance widened ``widen`` times."""
-    return _StudentT(*_moments(model, d, lw, tau), widen)
+    return _StudentT(_Shape(*_moments(model, d, lw, tau)), widen)
 
 
 def _moments(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None):
@@ -1195,12 +1311,14 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
         with np.errstate(invalid="ignore"):
             lq_pilot = model.log_prior(d.X) - d.log_ratio
         candidates = [_Anchor(model)] if model.anchor else []
-        moments = {tau: _moments(model, d, lw, tau)
-                   for tau in ((True, False) if model.anchor == "throw" else (False,))}
-        for m in moments.values():
-            candidates += [_StudentT(*m, widen) for widen in _WIDENINGS]
+        shapes = {tau: _Shape(*_moments(model, d, lw, tau))
+                  for tau in ((True, False) if model.anchor == "throw" else (False,))}
+        for shape in shapes.values():
+            candidates += [_StudentT(shape, widen) for widen in _WIDENINGS]
         best, best_ess = _choose(model, d, lw, lq_pilot, candidates)
-        cover = _StudentT(*moments[best.tau], _BROAD)
+        # the broad t of the chosen one's moments: of one shape with it, so that one
+        # distance gives the density of both at every draw
+        cover = _StudentT(shapes[best.tau], _BROAD)
     n_prior = max(1, int(math.ceil(DEFENSIVE_SHARE * n))) if n > 1 else 0
     if cover is None:
         components, counts = [best, _Prior(model)], [n - n_prior, n_prior]
