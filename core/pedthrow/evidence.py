@@ -480,12 +480,30 @@ class _Coordinate:
         return ok
 
     def logpdf(self, x: np.ndarray) -> np.ndarray:
+        return self.add_logpdf(x, np.zeros(np.shape(x)))
+
+    def add_logpdf(self, x: np.ndarray, out: np.ndarray, scratch=None) -> np.ndarray:
+        """``out`` plus the log density at ``x`` (-inf outside the support), in place;
+        ``scratch``: a float and two bool arrays of x's size to work in."""
+        if scratch is None:
+            shape = np.shape(x)
+            scratch = np.empty(shape), np.empty(shape, bool), np.empty(shape, bool)
+        t, inside, below = scratch
         if isinstance(self.dist, Uniform):
-            out = np.full(x.shape, self._log_c)
+            out += self._log_c
         else:
-            z = (x - self.dist.mean) / self.dist.sd
-            out = self._log_c - 0.5 * z * z
-        out[~self.contains(x)] = -np.inf
+            np.subtract(x, self.dist.mean, out=t)
+            t /= self.dist.sd
+            t *= t
+            t *= 0.5  # z^2 / 2 (the halving is exact)
+            np.subtract(self._log_c, t, out=t)
+            out += t
+        with np.errstate(invalid="ignore"):
+            (np.greater if self.low_open else np.greater_equal)(x, self.low, out=inside)
+            (np.less if self.high_open else np.less_equal)(x, self.high, out=below)
+        inside &= below
+        np.logical_not(inside, out=inside)  # outside, NaN included
+        np.copyto(out, -np.inf, where=inside)
         return out
 
 
@@ -662,17 +680,20 @@ class _Model:
     def log_prior(self, X, start: int = 0) -> np.ndarray:
         """Sum of the coordinates' log densities from column ``start`` on (the grade rule
         included: the joint domain of f_p and phi)."""
-        lp = np.zeros(X.shape[0])
+        m = X.shape[0]
+        lp = np.zeros(m)
+        scratch = np.empty(m), np.empty(m, bool), np.empty(m, bool)
         for j in range(start, self.dim):
-            lp += self.coords[j].logpdf(X[:, j])
+            self.coords[j].add_logpdf(X[:, j], lp, scratch)
         if self.grade:
             p = self.params(X)
             f_p = p["f_p"] if p["f_p"] is not None else resolve_parameters(
                 self.collision)["f_p"]
             phi = p["phi"] if p["phi"] is not None else 0.0
             with np.errstate(invalid="ignore"):
-                lp[~np.asarray(rests_on_grade(np.asarray(f_p, float) + 0 * lp,
-                                              np.asarray(phi, float) + 0 * lp), bool)] = -np.inf
+                rests = np.asarray(rests_on_grade(np.asarray(f_p, float),
+                                                  np.asarray(phi, float)), bool)
+            np.copyto(lp, -np.inf, where=~np.broadcast_to(rests, lp.shape))
         return lp
 
     def evaluate(self, X, slope: bool):
@@ -681,7 +702,7 @@ class _Model:
         s_p; ``refused`` where the model gives no finite prediction (an overflow: a
         refusal, counted by the caller, never a value)."""
         m = X.shape[0]
-        pred = np.empty((m, len(self.items)))
+        pred = np.empty((m, len(self.items)), order="F")  # an item's column contiguous
         v = X[:, 0]
         p = self.params(X)
         c = _forward(v, p, self.collision, derivative=slope)
@@ -709,11 +730,20 @@ class _Model:
         return pred, logslope, c["s_p"], refused
 
     def loglik(self, pred, names) -> np.ndarray:
+        """Sum of the normal log likelihoods of the items ``names`` at the predictions."""
         out = np.zeros(pred.shape[0])
+        r = np.empty_like(out)
+        term = np.empty_like(out)
         for name in names:
             y, sd = self.items[name]
-            r = (y - pred[:, self.item_index[name]]) / sd
-            out += -0.5 * r * r - math.log(sd) - 0.5 * _LOG_2PI
+            # -0.5 r^2 - log(sd) - log(2 pi)/2, r = (y - prediction)/sd, in place
+            np.subtract(y, pred[:, self.item_index[name]], out=r)
+            r /= sd
+            np.multiply(r, -0.5, out=term)
+            term *= r
+            term -= math.log(sd)
+            term -= 0.5 * _LOG_2PI
+            out += term
         out[np.isnan(out)] = -np.inf
         return out
 
@@ -954,9 +984,10 @@ class _Anchor:
         self.y, self.sd = model.items[model.anchor]
         self.minus_delta = model.anchor == "throw" and "delta" in model.column
 
-    def draw(self, rng, m):
-        """``(first, X)``: the anchor coordinate (tau or v) and the parameters' columns."""
-        X = np.empty((m, self.model.dim), order="F")
+    def draw(self, rng, m, out=None):
+        """``(first, X)``: the anchor coordinate (tau or v) and the parameters' columns
+        (written into ``out`` when given)."""
+        X = np.empty((m, self.model.dim), order="F") if out is None else out
         for j in range(1, self.model.dim):
             X[:, j] = self.model.coords[j].draw(rng, m)
         first = self.y - self.sd * rng.standard_normal(m)
@@ -979,8 +1010,8 @@ class _Prior:
     def __init__(self, model: _Model):
         self.model = model
 
-    def draw(self, rng, m):
-        X = np.empty((m, self.model.dim), order="F")
+    def draw(self, rng, m, out=None):
+        X = np.empty((m, self.model.dim), order="F") if out is None else out
         for j, c in enumerate(self.model.coords):
             X[:, j] = c.draw(rng, m)
         return X[:, 0].copy(), X
@@ -1022,7 +1053,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
     n = int(sum(counts))
     throw_z = any(c.tau for c, k in zip(components, counts, strict=True) if k)
     X = np.empty((n, model.dim), order="F")
-    pred = np.empty((n, len(model.items)))
+    pred = np.empty((n, len(model.items)), order="F")
     log_ratio = np.full(n, -np.inf)
     live = [(math.log(k / n), c) for c, k in zip(components, counts, strict=True) if k]
     refused = 0
@@ -1038,9 +1069,9 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
             rows = slice(at, at + m)
             at += m
             own = None  # a t's own draws in speed coordinates: (distances, u)
+            Xc = X[rows]  # the chunk's draws are written in place (columns contiguous)
             if comp.kind == "t":
                 U, q = comp.draw(rng, m, buffers)
-                Xc = np.empty((m, model.dim), order="F")
                 for j in range(model.dim):
                     if comp.logs[j]:
                         np.exp(U[j], out=Xc[:, j])
@@ -1050,7 +1081,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 if not comp.tau:
                     own = (q, U)
             else:
-                first, Xc = comp.draw(rng, m)
+                first, _ = comp.draw(rng, m, out=Xc)
             lp_eta = model.log_prior(Xc, start=1)
             if comp.kind != "prior":
                 if comp.tau:
@@ -1058,8 +1089,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                     refused += int(np.count_nonzero(refused_here))
                 else:
                     Xc[:, 0] = first
-            logp = lp_eta + model.coords[0].logpdf(Xc[:, 0])  # no speed: -inf
-            X[rows] = Xc
+            logp = model.coords[0].add_logpdf(Xc[:, 0], lp_eta.copy())  # no speed: -inf
             pred[rows] = np.nan
             ok = np.flatnonzero(np.isfinite(logp))
             if ok.size < m:
@@ -1461,9 +1491,9 @@ def _weighted_quantiles(x, w, qs) -> np.ndarray:
     the draws inside the bracket are sorted (the weight below it is summed); the result is
     the same as from the full sort (which is used where a bracket misses)."""
     x = np.asarray(x, float)
-    qs = np.asarray(qs, float)
+    qs, repeat = np.unique(np.asarray(qs, float), return_inverse=True)  # each one once
     if x.size <= 2 * _SUMMARY_N:
-        return _Sorted(x, w).quantiles(qs)
+        return _Sorted(x, w).quantiles(qs)[repeat]
     stride = x.size // _SUMMARY_N
     sub = _Sorted(x[::stride], w[::stride])
     sub_ess = 1.0 / np.einsum("i,i->", sub.w, sub.w)
@@ -1472,16 +1502,16 @@ def _weighted_quantiles(x, w, qs) -> np.ndarray:
     for i, q in enumerate(qs):
         margin = 8.0 * math.sqrt(max(q * (1.0 - q), 0.0) / sub_ess) + 4.0 / sub_ess
         lo, hi = sub.quantiles([max(q - margin, 0.0), min(q + margin, 1.0)])
-        inside = (x >= lo) & (x <= hi)
+        inside = np.flatnonzero((x >= lo) & (x <= hi))
         xb, wb = x[inside], w[inside]
-        order = np.argsort(xb, kind="stable")
+        order = np.argsort(xb)
         xb, wb = xb[order], wb[order]
         below = float(w[x < lo].sum())
         mid = (below + np.cumsum(wb) - 0.5 * wb) / total
         if q * 1.0 == 0.0 or q == 1.0 or not (mid.size and mid[0] <= q <= mid[-1]):
-            return _Sorted(x, w).quantiles(qs)  # the bracket missed: sort the sample
+            return _Sorted(x, w).quantiles(qs)[repeat]  # the bracket missed: sort the sample
         out[i] = np.interp(q, mid, xb)
-    return out
+    return out[repeat]
 
 
 class _Sorted:
@@ -1492,7 +1522,7 @@ class _Sorted:
         keep = w > 0
         if not keep.all():
             x, w = x[keep], w[keep]
-        order = np.argsort(x, kind="stable")
+        order = np.argsort(x)
         self.x = x[order]
         self.w = w[order] / w.sum()
         self.mid = np.cumsum(self.w) - 0.5 * self.w
