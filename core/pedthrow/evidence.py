@@ -950,8 +950,16 @@ class _StudentT:
         return E, q
 
     def logpdf_at(self, q) -> np.ndarray:
-        """Log density at the squared distances ``q`` in the shape's metric."""
-        return self.log_norm - (T_DF + self.mean.size) / 2 * np.log1p(q / (self.widen * T_DF))
+        """Log density at the squared distances ``q`` in the shape's metric: log_norm -
+        (T_DF + d)/2 log(1 + q / (widen T_DF)). (log of 1 + x rather than log1p: its error
+        is an ulp of 1, 1e-16 absolute in a log density, and numpy's log is vectorised
+        where its log1p is not, ten times slower.)"""
+        out = np.multiply(q, 1.0 / (self.widen * T_DF))
+        out += 1.0
+        np.log(out, out=out)
+        out *= -(T_DF + self.mean.size) / 2
+        out += self.log_norm
+        return out
 
     def logpdf(self, U) -> np.ndarray:
         """Log density at the d x m block ``U``."""
@@ -1090,9 +1098,9 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 else:
                     Xc[:, 0] = first
             logp = model.coords[0].add_logpdf(Xc[:, 0], lp_eta.copy())  # no speed: -inf
-            pred[rows] = np.nan
             ok = np.flatnonzero(np.isfinite(logp))
             if ok.size < m:
+                pred[rows] = np.nan  # rows outside the support: no prediction
                 X[rows.start + np.flatnonzero(np.isnan(Xc[:, 0])), 0] = 0.0
                 if not ok.size:
                     continue
@@ -1115,7 +1123,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 # refuses their throw (their density is 0 there)
                 _, in_gap = model.speeds_of(first, Xc, lp_eta)
                 gap[out] = in_gap
-            lq_mix = None
+            terms = []
             distances = {}  # the t's of one shape share their distances (one product)
             for log_share, other in live:
                 if other.kind == "prior":
@@ -1141,12 +1149,34 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                         if in_gap is not None:
                             lq[in_gap] = -np.inf
                     lq += log_share
-                lq_mix = lq if lq_mix is None else np.logaddexp(lq_mix, lq, out=lq_mix)
+                terms.append(lq)
             with np.errstate(invalid="ignore"):
-                ratio = logp - lq_mix
+                ratio = logp - _log_sum_exp(terms)
             ratio[np.isnan(ratio) | bad] = -np.inf
             log_ratio[out] = ratio
     return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all)
+
+
+def _log_sum_exp(terms) -> np.ndarray:
+    """log(sum_k exp(terms[k])) elementwise over a few arrays (a mixture's log density from
+    its components'), shifted by their maximum; -inf where every term is -inf. (Not
+    np.logaddexp: it is not vectorised, and costs ten times numpy's exp and log.)"""
+    if len(terms) == 1:
+        return terms[0]
+    top = np.maximum(terms[0], terms[1])
+    for t in terms[2:]:
+        np.maximum(top, t, out=top)
+    total = np.zeros_like(top)
+    scratch = np.empty_like(top)
+    with np.errstate(invalid="ignore"):  # -inf - -inf where every term is -inf
+        for t in terms:
+            np.subtract(t, top, out=scratch)
+            np.exp(scratch, out=scratch)
+            total += scratch
+    np.log(total, out=total)
+    total += top
+    np.copyto(total, top, where=~np.isfinite(top))
+    return total
 
 
 def _fit(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None,
