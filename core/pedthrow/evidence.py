@@ -1157,6 +1157,16 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
     return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all)
 
 
+def _logsumexp(x: np.ndarray) -> float:
+    """log(sum(exp(x))) of one array, shifted by its maximum (-inf for no terms or all
+    -inf, inf if any is inf): scipy's logsumexp without its checks and conversions, which
+    cost more than the sum on a pilot's few thousand draws."""
+    top = float(x.max()) if x.size else -math.inf
+    if not math.isfinite(top):
+        return top
+    return math.log(float(np.exp(x - top).sum())) + top
+
+
 def _log_sum_exp(terms) -> np.ndarray:
     """log(sum_k exp(terms[k])) elementwise over a few arrays (a mixture's log density from
     its components'), shifted by their maximum; -inf where every term is -inf. (Not
@@ -1221,16 +1231,23 @@ def _moments(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None):
     return mean, cov, logs, throw_z
 
 
-def _x_logpdf(model: _Model, comp, d: _Draws) -> np.ndarray:
+def _x_logpdf(model: _Model, comp, d: _Draws, distances=None) -> np.ndarray:
     """The log density of the proposal ``comp`` at the pilot's draws ``d`` (kept
-    geometry), in the draws' own coordinates (speed and parameters)."""
+    geometry), in the draws' own coordinates (speed and parameters). ``distances``: a dict
+    in which the t's of one shape share their distances (and Jacobian) at the draws."""
     X = d.X
     first = d.s_p if comp.tau else X[:, 0]
     if comp.kind == "t":
-        U = _to_u(X, first, comp.logs)
-        bad = ~np.isfinite(U).all(axis=0)
-        U[:, bad] = 0.0
-        lq = comp.logpdf(U) + _log_jacobian(U, comp.logs)
+        here = None if distances is None else distances.get(id(comp.shape))
+        if here is None:
+            U = _to_u(X, first, comp.logs)
+            bad = ~np.isfinite(U).all(axis=0)
+            U[:, bad] = 0.0
+            here = comp.shape.distance(U), _log_jacobian(U, comp.logs), bad
+            if distances is not None:
+                distances[id(comp.shape)] = here
+        q, jac, bad = here
+        lq = comp.logpdf_at(q) + jac
         lq[bad] = -np.inf
     elif comp.kind == "anchor":
         lq = comp.log_density(first, X, model.log_prior(X, start=1))
@@ -1249,13 +1266,14 @@ def _choose(model: _Model, d: _Draws, lw: np.ndarray, lq_pilot: np.ndarray, cand
     the best (they need no inverse)."""
     ok = np.isfinite(lw) & np.isfinite(lq_pilot)
     lw, lq_pilot = lw[ok], lq_pilot[ok]
-    first = 2 * logsumexp(lw) - math.log(ok.size)
+    first = 2 * _logsumexp(lw) - math.log(ok.size)
     scores = []
+    distances = {}
     for comp in candidates:
-        lq = _x_logpdf(model, comp, d)[ok]
+        lq = _x_logpdf(model, comp, d, distances)[ok]
         lq[np.isnan(lq)] = -np.inf
         with np.errstate(invalid="ignore", divide="ignore"):
-            second = logsumexp(2 * lw + lq_pilot - lq)
+            second = _logsumexp(2 * lw + lq_pilot - lq)
         scores.append(math.exp(min(first - second, 0.0)) if np.isfinite(second) else 0.0)
     best = int(np.argmax(scores))
     if candidates[best].tau:
@@ -1286,12 +1304,18 @@ def _power(base: np.ndarray, beta: float, ell: np.ndarray) -> np.ndarray:
 
 def ess(log_weights: np.ndarray) -> float:
     """Kish's effective sample size (sum w)^2 / sum w^2 of log weights (-inf: weight 0)."""
+    return _kish(log_weights)[1]
+
+
+def _kish(log_weights: np.ndarray):
+    """``(w, ess)``: the weights exp(lw - max lw) (None where no weight is positive) and
+    Kish's effective sample size (sum w)^2 / sum w^2."""
     lw = np.asarray(log_weights, float)
     top = lw.max() if lw.size else -math.inf
     if not math.isfinite(top):
-        return 0.0
+        return None, 0.0
     w = np.exp(lw - top)
-    return float(w.sum() ** 2 / np.einsum("i,i->", w, w))  # not BLAS: threads cost more
+    return w, float(w.sum() ** 2 / np.einsum("i,i->", w, w))  # not BLAS: threads cost more
 
 
 def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
@@ -1889,7 +1913,7 @@ def _impact_point(sd, span, items) -> _Coordinate | None:
 
 def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_pilot):
     lw = d.log_ratio + model.loglik(d.pred, model.lik)
-    e = ess(lw)
+    w, e = _kish(lw)
     if e < ESS_MIN:
         raise DomainError(
             f"the weighted sample has an effective size of {e:.0f} of {n} draws, below "
@@ -1905,7 +1929,6 @@ def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_p
             f"modes, or items that contradict each other: {', '.join(model.lik)}); with "
             f"n = {n} a larger n may also settle it", parameter="evidence", value=k,
             related=(*model.lik, "n"), valid=f"Pareto k <= {_k_max(n):.2f}")
-    w = np.exp(lw - lw.max())
     w /= w.sum()
     d.X.flags.writeable = False
     w.flags.writeable = False
