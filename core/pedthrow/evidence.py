@@ -705,7 +705,9 @@ class _Model:
         pred = np.empty((m, len(self.items)), order="F")  # an item's column contiguous
         v = X[:, 0]
         p = self.params(X)
-        c = _forward(v, p, self.collision, derivative=slope)
+        parts = ("s_p", "x_L", "R") if "ground_contact" in self.item_index else (
+            ("s_p", "x_L") if self.vehicle else ("s_p",))
+        c = _forward(v, p, self.collision, derivative=slope, parts=parts)
         delta = self.value(X, "delta")
         k = self.item_index
         if "throw" in k:
@@ -721,7 +723,9 @@ class _Model:
                 np.subtract(rest, c["s_p"], out=pred[:, k["rest_gap"]])
         if "speed" in k:
             pred[:, k["speed"]] = v
-        refused = ~np.isfinite(pred).all(axis=1)
+        refused = ~np.isfinite(pred[:, 0])
+        for j in range(1, pred.shape[1]):
+            refused |= ~np.isfinite(pred[:, j])
         logslope = None
         if slope:
             with np.errstate(divide="ignore"):
@@ -807,16 +811,36 @@ def _rows(p: dict, rows) -> dict:
     return {n: (x[rows] if np.ndim(x) else x) for n, x in p.items()}
 
 
-def _forward(v, p: dict, collision: str, derivative: bool = True) -> dict:
-    """Eqs 1-10 and, with ``derivative``, ds_p/dv_c0 at speeds ``v`` and parameters ``p``
-    inside the model's domain (the priors are restricted to it; fixed values are checked
-    once by the public :func:`pedthrow.throw_distance`): the kernel's one pass, with its
-    analytic derivative (the one the inverse's Newton steps use). Non-finite values (an
-    overflow) are refusals."""
+def _forward(v, p: dict, collision: str, derivative: bool = True,
+             parts=("s_p", "x_L", "R")) -> dict:
+    """Eqs 1-10 and, with ``derivative``, ds_p/dv_c0 (``"slope"``) at speeds ``v`` and
+    parameters ``p`` inside the model's domain (the priors are restricted to it; fixed
+    values are checked once by the public :func:`pedthrow.throw_distance`): the kernel's
+    one pass block by block, as :func:`pedthrow._kernel.forward` runs it (the same
+    arithmetic, bit for bit), with its analytic derivative (the one the inverse's Newton
+    steps use), keeping only the intermediates ``parts`` (copying every intermediate of a
+    large sample costs as much as the equations). Non-finite values (an overflow) are
+    refusals."""
     q = resolve_parameters(collision, **p)
-    comps = _kernel.forward(v, q, np.shape(v), components=True, derivative=derivative)
-    comps, slope = comps if derivative else (comps, None)
-    return {"s_p": comps["s_p"], "x_L": comps["x_L"], "R": comps["R"], "slope": slope}
+    blocks = _kernel.Blocks(np.shape(v), v=v, **q)
+    out = {name: np.empty(blocks.size) for name in parts}
+    slope = np.empty(blocks.size) if derivative else None
+    shared = None
+    if blocks.shared(*_kernel.MODEL_PARAMETERS):
+        shared = _kernel.constants({n: blocks.flat[n] for n in _kernel.MODEL_PARAMETERS},
+                                   _kernel.SCALAR)
+    with _kernel.workspace() as ws, np.errstate(all="ignore"):
+        for where, b in blocks:
+            w = ws.view(where.stop - where.start)
+            c = shared or _kernel.constants(b, _kernel.NUMPY, w)
+            result = _kernel.evaluate(b["v"], c, _kernel.NUMPY, w, components=True,
+                                      derivative=derivative)
+            if derivative:
+                result, slope[where] = result
+            for name in parts:
+                out[name][where] = result[name]
+    out["slope"] = slope
+    return out
 
 
 _PLAIN = (2.0**-100, 2.0**100)  # magnitudes Eq 11's few operations keep in the normal range
