@@ -1057,6 +1057,7 @@ class _Draws(NamedTuple):
     gap: np.ndarray  # prior draws where the inverse refuses: the fitted part misses them
     s_p: np.ndarray | None = None  # the model's throw (tau) of each draw, kept for pilots
     logslope: np.ndarray | None = None  # log |ds_p/dv_c0| of each draw, kept for pilots
+    log_weight: np.ndarray | None = None  # log_ratio + log likelihood, for a final sample
 
 
 def _to_u(X, first, logs) -> np.ndarray:
@@ -1079,9 +1080,11 @@ def _log_jacobian(U, logs) -> np.ndarray:
     return out
 
 
-def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
+def _draw(model: _Model, components, counts, rng, keep: bool = False, lik=None) -> _Draws:
     """Draw ``counts[k]`` from each component (a deterministic mixture) and evaluate them:
-    the log ratio prior / mixture density of every draw, the prediction of every item."""
+    the log ratio prior / mixture density of every draw, the prediction of every item, and
+    with ``lik`` (item names) the log weight: the log ratio plus their log likelihood,
+    summed chunk by chunk while the predictions are in cache."""
     n = int(sum(counts))
     throw_z = any(c.tau for c, k in zip(components, counts, strict=True) if k)
     X = np.empty((n, model.dim), order="F")
@@ -1093,6 +1096,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
     keep = keep and throw_z
     s_p_all = np.full(n, np.nan) if keep else None
     slope_all = np.full(n, np.nan) if keep else None
+    log_weight = None if lik is None else np.full(n, -np.inf)
     buffers = _Buffers()
     at = 0
     for comp, count in zip(components, counts, strict=True):
@@ -1119,7 +1123,7 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 if comp.tau:
                     Xc[:, 0], refused_here = model.speeds_of(first, Xc, lp_eta)
                     refused += int(np.count_nonzero(refused_here))
-                else:
+                elif own is None:  # (a t's speeds are in place already)
                     Xc[:, 0] = first
             logp = model.coords[0].add_logpdf(Xc[:, 0], lp_eta.copy())  # no speed: -inf
             ok = np.flatnonzero(np.isfinite(logp))
@@ -1178,7 +1182,9 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
                 ratio = logp - _log_sum_exp(terms)
             ratio[np.isnan(ratio) | bad] = -np.inf
             log_ratio[out] = ratio
-    return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all)
+            if lik is not None:
+                log_weight[out] = ratio + model.loglik(p_c, lik)
+    return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all, log_weight)
 
 
 def _logsumexp(x: np.ndarray) -> float:
@@ -1434,7 +1440,7 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
         n_cover = int(math.ceil(_COVER_SHARE * n))
         components = [best, cover, _Prior(model)]
         counts = [n - n_prior - n_cover, n_cover, n_prior]
-    final = _draw(model, components, counts, rng(_MAX_STAGES + 1))
+    final = _draw(model, components, counts, rng(_MAX_STAGES + 1), lik=model.lik)
     if isinstance(best, _Anchor):
         name = (f"the {model.anchor}'s own error drawn"
                 + (" and solved with the exact inverse" if best.tau else ""))
@@ -1936,7 +1942,7 @@ def _impact_point(sd, span, items) -> _Coordinate | None:
 
 
 def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_pilot):
-    lw = d.log_ratio + model.loglik(d.pred, model.lik)
+    lw = d.log_weight  # log_ratio + the log likelihood of model.lik
     w, e = _kish(lw)
     if e < ESS_MIN:
         raise DomainError(
@@ -2052,7 +2058,7 @@ def _check(model: _Model, d: _Draws, lw, item, seed, key, n_loo) -> EvidenceChec
         try:
             sub = model.without(item)
             dd, _, _ = _sample(sub, n_loo, n_loo, seed, key=key)
-            loo = dd.log_ratio + sub.loglik(dd.pred, sub.lik)
+            loo = dd.log_weight  # log_ratio + the log likelihood of sub.lik
             pred = dd.pred[:, column]
             if not (ess(loo) >= ESS_MIN and pareto_khat(loo) <= _k_max(loo.size)):
                 raise DomainError("unreliable", parameter="evidence")
