@@ -1529,13 +1529,29 @@ def pareto_khat(log_weights) -> float:
     tail_len = int(math.ceil(min(0.2 * n, 3.0 * math.sqrt(n))))
     if n < 6 or tail_len < 5:
         return math.inf
-    part = np.partition(lw, n - tail_len - 1)
-    cutoff = part[n - tail_len - 1]
-    top = lw.max()
-    tail = np.sort(np.exp(part[n - tail_len:] - top) - math.exp(cutoff - top))
+    part = _largest(lw, tail_len + 1)
+    cutoff = part[0]
+    top = part.max()
+    tail = np.sort(np.exp(part[1:] - top) - math.exp(cutoff - top))
     if not tail[-1] > 0:
         return -math.inf  # the largest weights equal: no tail at all (equal weights)
     return _gpd_shape(tail)
+
+
+def _largest(x: np.ndarray, k: int) -> np.ndarray:
+    """The k largest elements of x (1 <= k <= x.size), partitioned: the smallest of them
+    first. A large x is first cut to the elements above a threshold that a subsample puts
+    below about its 2k largest (the same k elements, without partitioning all of x); where
+    the cut keeps fewer than k, all of x is partitioned."""
+    n = x.size
+    if n > 64 * k:
+        step = n // (16 * k)
+        sub = x[::step]
+        r = min(sub.size, 2 * k // step + 8)
+        cand = x[x >= np.partition(sub, sub.size - r)[sub.size - r]]
+        if cand.size >= k:
+            x, n = cand, cand.size
+    return np.partition(x, n - k)[n - k:]
 
 
 def _gpd_shape(x: np.ndarray) -> float:
