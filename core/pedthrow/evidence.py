@@ -1599,6 +1599,7 @@ def _weighted_quantiles(x, w, qs) -> np.ndarray:
     sub_ess = 1.0 / np.einsum("i,i->", sub.w, sub.w)
     total = float(w.sum())
     out = np.empty(qs.size)
+    masked = np.empty_like(w)  # w where x is below a bracket, else 0
     for i, q in enumerate(qs):
         margin = 8.0 * math.sqrt(max(q * (1.0 - q), 0.0) / sub_ess) + 4.0 / sub_ess
         lo, hi = sub.quantiles([max(q - margin, 0.0), min(q + margin, 1.0)])
@@ -1606,7 +1607,7 @@ def _weighted_quantiles(x, w, qs) -> np.ndarray:
         xb, wb = x[inside], w[inside]
         order = np.argsort(xb)
         xb, wb = xb[order], wb[order]
-        below = float(w[x < lo].sum())
+        below = float(np.multiply(w, x < lo, out=masked).sum())  # no copy of half of w
         mid = (below + np.cumsum(wb) - 0.5 * wb) / total
         if q * 1.0 == 0.0 or q == 1.0 or not (mid.size and mid[0] <= q <= mid[-1]):
             return _Sorted(x, w).quantiles(qs)[repeat]  # the bracket missed: sort the sample
@@ -1618,14 +1619,20 @@ class _Sorted:
     """A weighted sample sorted once: its quantiles, moments and the density at a bound."""
 
     def __init__(self, x, w):
-        x = np.asarray(x, float)
+        # a strided subsample gathered once: sorting and reordering it in place of the
+        # strided view costs twice as much
+        x = np.ascontiguousarray(x, dtype=float)
+        w = np.ascontiguousarray(w, dtype=float)
         keep = w > 0
         if not keep.all():
             x, w = x[keep], w[keep]
         order = np.argsort(x)
         self.x = x[order]
-        self.w = w[order] / w.sum()
-        self.mid = np.cumsum(self.w) - 0.5 * self.w
+        total = w.sum()
+        self.w = w[order]
+        self.w /= total
+        self.mid = np.cumsum(self.w)
+        self.mid -= 0.5 * self.w
         self.mean = float(np.einsum("i,i->", self.w, self.x))
         dx = self.x - self.mean
         self.sd = float(math.sqrt(max(np.einsum("i,i,i->", self.w, dx, dx), 0.0)))
