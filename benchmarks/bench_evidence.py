@@ -75,19 +75,24 @@ def breakdown(call) -> None:
     profile.runcall(call)
     stats = pstats.Stats(profile).stats
     parts = {
-        "the whole call": ("evidence.py", "reconstruct"),
-        "  pilots and the final sample (_sample)": ("evidence.py", "_sample"),
-        "    the exact inverse (vehicle_speed)": ("reconstruction.py", "vehicle_speed"),
-        "    Eqs 1-10 and ds_p/dv (kernel)": ("evidence.py", "_forward"),
-        "    Eq 11 (vehicle_motion)": ("vehicle.py", "vehicle_motion"),
-        "    drawing from the proposals": ("evidence.py", "draw"),
-        "  the checks of each item (leave-one-out)": ("evidence.py", "_check"),
-        "  percentiles of the speed (all draws)": ("evidence.py", "_weighted_quantiles"),
+        "the whole call": [("evidence.py", "reconstruct")],
+        "  pilots and the final sample (_sample)": [("evidence.py", "_sample")],
+        "    the exact inverse (vehicle_speed)": [("reconstruction.py", "vehicle_speed")],
+        "    Eqs 1-10 and ds_p/dv (kernel)": [("evidence.py", "_forward")],
+        "    Eq 11 (vehicle travel)": [("evidence.py", "_vehicle_travel")],
+        "    drawing from the proposals": [("evidence.py", "draw")],
+        "    the priors' densities": [("evidence.py", "log_prior")],
+        "    the proposals' densities and their mixture": [
+            ("evidence.py", "logpdf_at"), ("evidence.py", "distance"),
+            ("evidence.py", "_log_sum_exp")],
+        "  the checks of each item (leave-one-out)": [("evidence.py", "_check")],
+        "  percentiles of the speed (all draws)": [("evidence.py", "_weighted_quantiles")],
     }
     print("  where the time goes (cProfile, cumulative; _sample includes the refits of the "
           "checks):")
-    for label, (file, name) in parts.items():
-        total = sum(v[3] for k, v in stats.items() if k[0].endswith(file) and k[2] == name)
+    for label, functions in parts.items():
+        total = sum(v[3] for k, v in stats.items()
+                    if any(k[0].endswith(file) and k[2] == name for file, name in functions))
         print(f"    {label:<46} {total:6.3f} s")
 
 
@@ -108,12 +113,13 @@ def main() -> None:
     def posterior():
         return pt.reconstruct(**CASE, n=n, seed=1)
 
-    t_mc, lo, hi = timed(mc, repeat)
-    print(f"{'speed_range(18.0, Fig 6 spreads)':<58} {t_mc:7.3f} s ({lo:.3f}-{hi:.3f})")
+    t_mc, lo_mc, hi = timed(mc, repeat)
+    print(f"{'speed_range(18.0, Fig 6 spreads)':<58} {t_mc:7.3f} s ({lo_mc:.3f}-{hi:.3f})")
     t_post, lo, hi = timed(posterior, repeat)
     print(f"{'reconstruct(throw, ground contact, vehicle rest, impact sd)':<58} {t_post:7.3f} s"
           f" ({lo:.3f}-{hi:.3f})")
-    print(f"  ratio {t_post / t_mc:.2f}x speed_range (goal <= 3)")
+    print(f"  ratio {t_post / t_mc:.2f}x speed_range, medians (goal <= 3); {lo / lo_mc:.2f}x "
+          "minimums")
     peak = peak_bytes(posterior)
     print(f"  peak memory {peak / n:.0f} bytes/draw (goal <= 200), speed_range "
           f"{peak_bytes(mc) / n:.0f} bytes/draw")
