@@ -9,7 +9,12 @@ n with the Fig 6 spreads (one throw) runs beside it in the same process, so that
 holds on a loaded machine. Goals: reconstruct within 3x speed_range at n = 10^6; peak
 memory <= 200 bytes per draw (tracemalloc's peak during one call above the memory before it,
 the result included); an effective sample >= 20 % of n whenever the sharpest item has
-sd >= 0.05 m (the ESS table at the end).
+sd >= 0.05 m (the ESS table at the end). The ratio is printed of the medians and of the
+minimums (the figure least moved by other work on a shared machine).
+
+Measured (``--repeat 5 --breakdown``, 2 cores, load average 4.5): speed_range 0.171 s,
+reconstruct 0.381 s, 2.23x (medians), 2.30x (minimums); 106 bytes a draw; ESS 67.1 %.
+docs/performance.md gives the runs, the breakdown and the figures before.
 """
 
 from __future__ import annotations

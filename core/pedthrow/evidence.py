@@ -65,7 +65,9 @@ model of Brach & Han [1]_.
    the broad t (30 %) and the prior (5 %, a defensive component [5]_): the weights are the
    target over the mixture's density, bounded where the broad t and the prior cover the
    posterior, so that a region the chosen proposal misses shows as large weights (a high
-   Pareto k) rather than as a silently missing piece. Draws that the inverse refuses (a
+   Pareto k) rather than as a silently missing piece. The chosen and the broad t are one
+   fitted shape widened twice, so one squared distance gives both densities at a draw (at
+   a t's own draws it is known from the draw itself). Draws that the inverse refuses (a
    parameter draw for which one throw fits several speeds, or any other refusal) are
    counted; the mixture's density counts the throw-coordinate components as zero there, so
    the prior draws still weigh that region exactly.
