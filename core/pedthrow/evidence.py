@@ -475,12 +475,6 @@ class _Coordinate:
         high = np.nextafter(self.high, -math.inf) if self.high_open else self.high
         return np.clip(x, low, high)
 
-    def contains(self, x: np.ndarray) -> np.ndarray:
-        with np.errstate(invalid="ignore"):
-            ok = (x > self.low) if self.low_open else (x >= self.low)
-            ok &= (x < self.high) if self.high_open else (x <= self.high)
-        return ok
-
     def logpdf(self, x: np.ndarray) -> np.ndarray:
         return self.add_logpdf(x, np.zeros(np.shape(x)))
 
