@@ -65,7 +65,9 @@ model of Brach & Han [1]_.
    the broad t (30 %) and the prior (5 %, a defensive component [5]_): the weights are the
    target over the mixture's density, bounded where the broad t and the prior cover the
    posterior, so that a region the chosen proposal misses shows as large weights (a high
-   Pareto k) rather than as a silently missing piece. Draws that the inverse refuses (a
+   Pareto k) rather than as a silently missing piece. The chosen and the broad t are one
+   fitted shape widened twice, so one squared distance gives both densities at a draw (at
+   a t's own draws it is known from the draw itself). Draws that the inverse refuses (a
    parameter draw for which one throw fits several speeds, or any other refusal) are
    counted; the mixture's density counts the throw-coordinate components as zero there, so
    the prior draws still weigh that region exactly.
@@ -124,6 +126,7 @@ from .domain import (
     DomainError,
     FormError,
     as_real,
+    mass_ratio_ok,
     rests_on_grade,
 )
 from .monotonicity import throw_determines_speed
@@ -472,19 +475,31 @@ class _Coordinate:
         high = np.nextafter(self.high, -math.inf) if self.high_open else self.high
         return np.clip(x, low, high)
 
-    def contains(self, x: np.ndarray) -> np.ndarray:
-        with np.errstate(invalid="ignore"):
-            ok = (x > self.low) if self.low_open else (x >= self.low)
-            ok &= (x < self.high) if self.high_open else (x <= self.high)
-        return ok
-
     def logpdf(self, x: np.ndarray) -> np.ndarray:
+        return self.add_logpdf(x, np.zeros(np.shape(x)))
+
+    def add_logpdf(self, x: np.ndarray, out: np.ndarray, scratch=None) -> np.ndarray:
+        """``out`` plus the log density at ``x`` (-inf outside the support), in place;
+        ``scratch``: a float and two bool arrays of x's size to work in."""
+        if scratch is None:
+            shape = np.shape(x)
+            scratch = np.empty(shape), np.empty(shape, bool), np.empty(shape, bool)
+        t, inside, below = scratch
         if isinstance(self.dist, Uniform):
-            out = np.full(x.shape, self._log_c)
+            out += self._log_c
         else:
-            z = (x - self.dist.mean) / self.dist.sd
-            out = self._log_c - 0.5 * z * z
-        out[~self.contains(x)] = -np.inf
+            np.subtract(x, self.dist.mean, out=t)
+            t /= self.dist.sd
+            t *= t
+            t *= 0.5  # z^2 / 2 (the halving is exact)
+            np.subtract(self._log_c, t, out=t)
+            out += t
+        with np.errstate(invalid="ignore"):
+            (np.greater if self.low_open else np.greater_equal)(x, self.low, out=inside)
+            (np.less if self.high_open else np.less_equal)(x, self.high, out=below)
+        inside &= below
+        np.logical_not(inside, out=inside)  # outside, NaN included
+        np.copyto(out, -np.inf, where=inside)
         return out
 
 
@@ -661,17 +676,20 @@ class _Model:
     def log_prior(self, X, start: int = 0) -> np.ndarray:
         """Sum of the coordinates' log densities from column ``start`` on (the grade rule
         included: the joint domain of f_p and phi)."""
-        lp = np.zeros(X.shape[0])
+        m = X.shape[0]
+        lp = np.zeros(m)
+        scratch = np.empty(m), np.empty(m, bool), np.empty(m, bool)
         for j in range(start, self.dim):
-            lp += self.coords[j].logpdf(X[:, j])
+            self.coords[j].add_logpdf(X[:, j], lp, scratch)
         if self.grade:
             p = self.params(X)
             f_p = p["f_p"] if p["f_p"] is not None else resolve_parameters(
                 self.collision)["f_p"]
             phi = p["phi"] if p["phi"] is not None else 0.0
             with np.errstate(invalid="ignore"):
-                lp[~np.asarray(rests_on_grade(np.asarray(f_p, float) + 0 * lp,
-                                              np.asarray(phi, float) + 0 * lp), bool)] = -np.inf
+                rests = np.asarray(rests_on_grade(np.asarray(f_p, float),
+                                                  np.asarray(phi, float)), bool)
+            np.copyto(lp, -np.inf, where=~np.broadcast_to(rests, lp.shape))
         return lp
 
     def evaluate(self, X, slope: bool):
@@ -680,10 +698,12 @@ class _Model:
         s_p; ``refused`` where the model gives no finite prediction (an overflow: a
         refusal, counted by the caller, never a value)."""
         m = X.shape[0]
-        pred = np.empty((m, len(self.items)))
+        pred = np.empty((m, len(self.items)), order="F")  # an item's column contiguous
         v = X[:, 0]
         p = self.params(X)
-        c = _forward(v, p, self.collision)
+        parts = ("s_p", "x_L", "R") if "ground_contact" in self.item_index else (
+            ("s_p", "x_L") if self.vehicle else ("s_p",))
+        c = _forward(v, p, self.collision, derivative=slope, parts=parts)
         delta = self.value(X, "delta")
         k = self.item_index
         if "throw" in k:
@@ -691,17 +711,17 @@ class _Model:
         if "ground_contact" in k:
             pred[:, k["ground_contact"]] = c["x_L"] + c["R"] + delta
         if self.vehicle:
-            # Eq 11's pieces (s_p = 0 given: only s_0, s_1 and s_2 are read)
-            mo = vehicle_motion(v, s_1=self.value(X, "s_1"), a_2=self.value(X, "a_2"),
-                                s_p=0.0, collision=self.collision, errors="nan", **p)
-            rest = mo.s_0 + mo.s_1 + mo.s_2
+            rest = _vehicle_travel(v, p, self.value(X, "s_1"), self.value(X, "a_2"),
+                                   c["x_L"], self.collision)
             if "vehicle_rest" in k:
                 np.add(rest, delta, out=pred[:, k["vehicle_rest"]])
             if "rest_gap" in k:
                 np.subtract(rest, c["s_p"], out=pred[:, k["rest_gap"]])
         if "speed" in k:
             pred[:, k["speed"]] = v
-        refused = ~np.isfinite(pred).all(axis=1)
+        refused = ~np.isfinite(pred[:, 0])
+        for j in range(1, pred.shape[1]):
+            refused |= ~np.isfinite(pred[:, j])
         logslope = None
         if slope:
             with np.errstate(divide="ignore"):
@@ -710,11 +730,20 @@ class _Model:
         return pred, logslope, c["s_p"], refused
 
     def loglik(self, pred, names) -> np.ndarray:
+        """Sum of the normal log likelihoods of the items ``names`` at the predictions."""
         out = np.zeros(pred.shape[0])
+        r = np.empty_like(out)
+        term = np.empty_like(out)
         for name in names:
             y, sd = self.items[name]
-            r = (y - pred[:, self.item_index[name]]) / sd
-            out += -0.5 * r * r - math.log(sd) - 0.5 * _LOG_2PI
+            # -0.5 r^2 - log(sd) - log(2 pi)/2, r = (y - prediction)/sd, in place
+            np.subtract(y, pred[:, self.item_index[name]], out=r)
+            r /= sd
+            np.multiply(r, -0.5, out=term)
+            term *= r
+            term -= math.log(sd)
+            term -= 0.5 * _LOG_2PI
+            out += term
         out[np.isnan(out)] = -np.inf
         return out
 
@@ -778,48 +807,109 @@ def _rows(p: dict, rows) -> dict:
     return {n: (x[rows] if np.ndim(x) else x) for n, x in p.items()}
 
 
-def _forward(v, p: dict, collision: str) -> dict:
-    """Eqs 1-10 and ds_p/dv_c0 at speeds ``v`` and parameters ``p`` inside the model's
-    domain (the priors are restricted to it; fixed values are checked once by the public
-    :func:`pedthrow.throw_distance`): the kernel's one pass, with its analytic derivative
-    (the one the inverse's Newton steps use). Non-finite values (an overflow) are refusals."""
+def _forward(v, p: dict, collision: str, derivative: bool = True,
+             parts=("s_p", "x_L", "R")) -> dict:
+    """Eqs 1-10 and, with ``derivative``, ds_p/dv_c0 (``"slope"``) at speeds ``v`` and
+    parameters ``p`` inside the model's domain (the priors are restricted to it; fixed
+    values are checked once by the public :func:`pedthrow.throw_distance`): the kernel's
+    one pass block by block, as :func:`pedthrow._kernel.forward` runs it (the same
+    arithmetic, bit for bit), with its analytic derivative (the one the inverse's Newton
+    steps use), keeping only the intermediates ``parts`` (copying every intermediate of a
+    large sample costs as much as the equations). Non-finite values (an overflow) are
+    refusals."""
     q = resolve_parameters(collision, **p)
-    comps, slope = _kernel.forward(v, q, np.shape(v), components=True, derivative=True)
-    return {"s_p": comps["s_p"], "x_L": comps["x_L"], "R": comps["R"], "slope": slope}
+    blocks = _kernel.Blocks(np.shape(v), v=v, **q)
+    out = {name: np.empty(blocks.size) for name in parts}
+    slope = np.empty(blocks.size) if derivative else None
+    shared = None
+    if blocks.shared(*_kernel.MODEL_PARAMETERS):
+        shared = _kernel.constants({n: blocks.flat[n] for n in _kernel.MODEL_PARAMETERS},
+                                   _kernel.SCALAR)
+    with _kernel.workspace() as ws, np.errstate(all="ignore"):
+        for where, b in blocks:
+            w = ws.view(where.stop - where.start)
+            c = shared or _kernel.constants(b, _kernel.NUMPY, w)
+            result = _kernel.evaluate(b["v"], c, _kernel.NUMPY, w, components=True,
+                                      derivative=derivative)
+            if derivative:
+                result, slope[where] = result
+            for name in parts:
+                out[name][where] = result[name]
+    out["slope"] = slope
+    return out
+
+
+_PLAIN = (2.0**-100, 2.0**100)  # magnitudes Eq 11's few operations keep in the normal range
+
+
+def _vehicle_travel(v, p: dict, s_1, a_2, x_L, collision: str) -> np.ndarray:
+    """s_0 + s_1 + s_2 of Eq 11, the vehicle's travel from the impact to rest, at the draws
+    ``v`` (speeds), ``p`` (model parameters), ``s_1``, ``a_2`` and the kernel's ``x_L`` at
+    v, all inside their domains.
+
+    The arithmetic of :func:`pedthrow.vehicle_motion`, operation for operation, without its
+    per-call validation (the draws are inside the priors' supports, which lie inside the
+    domains; fixed values were checked once): where every input is 0 or of a magnitude
+    between 2**-100 and 2**100, vehicle_motion itself computes in plain floating point, and
+    the result here is bit for bit its result. The rows outside that, or against
+    :data:`pedthrow.domain.MASS_RATIO_RULE` (the one joint rule of Eq 11's inputs no prior
+    restricts), go through vehicle_motion (its scaled arithmetic, its refusals: NaN)."""
+    q = resolve_parameters(collision, **p)
+    m_c, m_p, g = q["m_c"], q["m_p"], q["g"]
+    with np.errstate(all="ignore"):
+        v1 = 1.0 / (m_p / m_c + 1.0) * v  # v'_c0, Eq 3, as vehicle_motion forms it
+        t_0 = x_L / (v1 / 2.0)
+        rest = v * t_0  # s_0
+        rest += s_1
+        rest += v1 * v1 / (2.0 * a_2 * g)  # s_2
+    other = ~np.asarray(mass_ratio_ok(np.asarray(m_c, float), np.asarray(m_p, float)), bool)
+    for x in (v, s_1, a_2, g, m_c, m_p, x_L):  # vehicle_motion's inputs (s_p = 0)
+        x = np.asarray(x, float)
+        if x.min() < _PLAIN[0]:
+            other = other | ((x < _PLAIN[0]) & (x != 0))
+        if x.max() > _PLAIN[1]:
+            other = other | (x > _PLAIN[1])
+    if np.any(other):
+        other = np.broadcast_to(other, rest.shape)
+        rows = np.flatnonzero(other)
+        sub = {name: (x[rows] if np.ndim(x) else x) for name, x in p.items()}
+        mo = vehicle_motion(v[rows], s_1=s_1[rows] if np.ndim(s_1) else s_1,
+                            a_2=a_2[rows] if np.ndim(a_2) else a_2, s_p=0.0,
+                            collision=collision, errors="nan", **sub)
+        rest[rows] = mo.s_0 + mo.s_1 + mo.s_2
+    return rest
 
 
 # -- proposals ----------------------------------------------------------------------------
 
 
-def _lower_times(L: np.ndarray, E: np.ndarray) -> np.ndarray:
+def _lower_times(L: np.ndarray, E: np.ndarray, out=None) -> np.ndarray:
     """L @ E for a lower-triangular d x d matrix L and a d x m block E, by rows (d is a
     dozen at most: a few vector operations, and no threaded BLAS call, which costs more
-    than the arithmetic on a loaded machine)."""
-    out = np.empty_like(E)
+    than the arithmetic on a loaded machine), into ``out`` when given."""
+    out = np.empty_like(E) if out is None else out
+    scratch = np.empty_like(E[0])
     for j in range(L.shape[0]):
         row = out[j]
         np.multiply(E[0], L[j, 0], out=row)
         for k in range(1, j + 1):
-            row += L[j, k] * E[k]
+            row += np.multiply(E[k], L[j, k], out=scratch)
     return out
 
 
-class _StudentT:
-    """Multivariate t with ``T_DF`` degrees of freedom in the proposal coordinates u:
-    location, Cholesky factor of the shape matrix; its covariance is the fitted one widened
-    by ``_WIDEN`` (a pilot's weighted sample understates the spread of its target, and a
-    proposal wider than its target costs little, a narrower one much)."""
+class _Shape:
+    """The fitted shape of the multivariate t proposals of one set of moments, before
+    widening: location, the Cholesky factor of the shape matrix (the fitted covariance times
+    (T_DF - 2)/T_DF) and its inverse, in the proposal coordinates u. The t's widened from
+    one shape (:class:`_StudentT`) differ only by a factor of the shape matrix, so that the
+    squared Mahalanobis distance of a draw in this shape's metric gives every one of their
+    densities at once."""
 
-    kind = "t"
-
-    def __init__(self, mean: np.ndarray, cov: np.ndarray, logs: np.ndarray, tau: bool,
-                 widen: float | None = None):
-        d = mean.size
+    def __init__(self, mean: np.ndarray, cov: np.ndarray, logs: np.ndarray, tau: bool):
         self.mean = mean
         self.logs = logs  # the coordinates the t holds as logarithms
         self.tau = tau  # coordinate 0 is the throw tau (else the speed)
-        self.widen = _WIDEN if widen is None else widen
-        shape = cov * (self.widen * (T_DF - 2) / T_DF)
+        shape = cov * ((T_DF - 2) / T_DF)
         scale = np.sqrt(np.maximum(np.diag(shape), 0.0))
         scale[scale == 0] = 1.0
         corr = shape / scale[:, None] / scale[None, :]
@@ -828,22 +918,86 @@ class _StudentT:
         corr = (V * w) @ V.T
         self.chol = np.linalg.cholesky(corr) * scale[:, None]
         self.inv_chol = np.linalg.inv(self.chol)
+        self.log_det = float(np.log(np.abs(np.diag(self.chol))).sum())
+
+    def distance(self, U) -> np.ndarray:
+        """Squared Mahalanobis distance of the d x m block ``U`` (unwidened)."""
+        Y = _lower_times(self.inv_chol, U - self.mean[:, None])
+        return np.einsum("ij,ij->j", Y, Y)
+
+
+class _StudentT:
+    """Multivariate t with ``T_DF`` degrees of freedom in the proposal coordinates u: a
+    :class:`_Shape` whose covariance is widened ``widen`` times (default ``_WIDEN``: a
+    pilot's weighted sample understates the spread of its target, and a proposal wider than
+    its target costs little, a narrower one much)."""
+
+    kind = "t"
+
+    def __init__(self, shape: _Shape, widen: float | None = None):
+        d = shape.mean.size
+        self.shape = shape
+        self.mean = shape.mean
+        self.logs = shape.logs
+        self.tau = shape.tau
+        self.widen = _WIDEN if widen is None else widen
+        self.chol = shape.chol * math.sqrt(self.widen)
         self.log_norm = (gammaln((T_DF + d) / 2) - gammaln(T_DF / 2)
                          - d / 2 * math.log(T_DF * math.pi)
-                         - np.log(np.abs(np.diag(self.chol))).sum())
+                         - shape.log_det - d / 2 * math.log(self.widen))
 
-    def draw(self, rng, m) -> np.ndarray:
-        """m draws as a d x m block of u."""
-        E = _lower_times(self.chol, rng.standard_normal((self.mean.size, m)))
-        E /= np.sqrt(rng.chisquare(T_DF, m) / T_DF)
+    def draw(self, rng, m, buffers=None):
+        """m draws as a d x m block of u, and their squared Mahalanobis distances in the
+        shape's metric: u = mean + sqrt(widen) L z / sqrt(c / T_DF), z standard normal, c
+        chi-square, so the distance is widen |z|^2 / (c / T_DF), known without inverting L.
+        ``buffers``: a :class:`_Buffers` to draw into (reused from chunk to chunk)."""
+        d = self.mean.size
+        if buffers is None:
+            Z, c, E = rng.standard_normal((d, m)), rng.chisquare(T_DF, m), None
+        else:
+            Z = rng.standard_normal(out=buffers.get("z", (d, m)))
+            # chisquare(T_DF) is 2 standard_gamma(T_DF / 2): the same draws, into a buffer
+            c = rng.standard_gamma(T_DF / 2, out=buffers.get("c", (m,)))
+            c *= 2.0
+            E = buffers.get("u", (d, m))
+        c /= T_DF
+        q = np.einsum("ij,ij->j", Z, Z)
+        q /= c
+        q *= self.widen
+        E = _lower_times(self.chol, Z, E)
+        E /= np.sqrt(c, out=c)
         E += self.mean[:, None]
-        return E
+        return E, q
+
+    def logpdf_at(self, q) -> np.ndarray:
+        """Log density at the squared distances ``q`` in the shape's metric: log_norm -
+        (T_DF + d)/2 log(1 + q / (widen T_DF)). (log of 1 + x rather than log1p: its error
+        is an ulp of 1, 1e-16 absolute in a log density, and numpy's log is vectorised
+        where its log1p is not, ten times slower.)"""
+        out = np.multiply(q, 1.0 / (self.widen * T_DF))
+        out += 1.0
+        np.log(out, out=out)
+        out *= -(T_DF + self.mean.size) / 2
+        out += self.log_norm
+        return out
 
     def logpdf(self, U) -> np.ndarray:
         """Log density at the d x m block ``U``."""
-        Y = _lower_times(self.inv_chol, U - self.mean[:, None])
-        q = np.einsum("ij,ij->j", Y, Y)
-        return self.log_norm - (T_DF + self.mean.size) / 2 * np.log1p(q / T_DF)
+        return self.logpdf_at(self.shape.distance(U))
+
+
+class _Buffers:
+    """Float buffers reused from chunk to chunk, by name (cut to the size asked for)."""
+
+    def __init__(self):
+        self._store = {}
+
+    def get(self, name, shape):
+        size = math.prod(shape)
+        buf = self._store.get(name)
+        if buf is None or buf.size < size:
+            buf = self._store[name] = np.empty(size)
+        return buf[:size].reshape(shape)
 
 
 class _Anchor:
@@ -858,9 +1012,10 @@ class _Anchor:
         self.y, self.sd = model.items[model.anchor]
         self.minus_delta = model.anchor == "throw" and "delta" in model.column
 
-    def draw(self, rng, m):
-        """``(first, X)``: the anchor coordinate (tau or v) and the parameters' columns."""
-        X = np.empty((m, self.model.dim))
+    def draw(self, rng, m, out=None):
+        """``(first, X)``: the anchor coordinate (tau or v) and the parameters' columns
+        (written into ``out`` when given)."""
+        X = np.empty((m, self.model.dim), order="F") if out is None else out
         for j in range(1, self.model.dim):
             X[:, j] = self.model.coords[j].draw(rng, m)
         first = self.y - self.sd * rng.standard_normal(m)
@@ -883,8 +1038,8 @@ class _Prior:
     def __init__(self, model: _Model):
         self.model = model
 
-    def draw(self, rng, m):
-        X = np.empty((m, self.model.dim))
+    def draw(self, rng, m, out=None):
+        X = np.empty((m, self.model.dim), order="F") if out is None else out
         for j, c in enumerate(self.model.coords):
             X[:, j] = c.draw(rng, m)
         return X[:, 0].copy(), X
@@ -898,6 +1053,7 @@ class _Draws(NamedTuple):
     gap: np.ndarray  # prior draws where the inverse refuses: the fitted part misses them
     s_p: np.ndarray | None = None  # the model's throw (tau) of each draw, kept for pilots
     logslope: np.ndarray | None = None  # log |ds_p/dv_c0| of each draw, kept for pilots
+    log_weight: np.ndarray | None = None  # log_ratio + log likelihood, for a final sample
 
 
 def _to_u(X, first, logs) -> np.ndarray:
@@ -920,51 +1076,62 @@ def _log_jacobian(U, logs) -> np.ndarray:
     return out
 
 
-def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
+def _draw(model: _Model, components, counts, rng, keep: bool = False, lik=None) -> _Draws:
     """Draw ``counts[k]`` from each component (a deterministic mixture) and evaluate them:
-    the log ratio prior / mixture density of every draw, the prediction of every item."""
+    the log ratio prior / mixture density of every draw, the prediction of every item, and
+    with ``lik`` (item names) the log weight: the log ratio plus their log likelihood,
+    summed chunk by chunk while the predictions are in cache."""
     n = int(sum(counts))
     throw_z = any(c.tau for c, k in zip(components, counts, strict=True) if k)
     X = np.empty((n, model.dim), order="F")
-    pred = np.empty((n, len(model.items)))
+    pred = np.empty((n, len(model.items)), order="F")
     log_ratio = np.full(n, -np.inf)
-    log_share = [math.log(c / n) if c else -math.inf for c in counts]
-    live = [(j, c) for j, c in enumerate(components) if counts[j]]
+    live = [(math.log(k / n), c) for c, k in zip(components, counts, strict=True) if k]
     refused = 0
     gap = np.zeros(n, bool)
     keep = keep and throw_z
     s_p_all = np.full(n, np.nan) if keep else None
     slope_all = np.full(n, np.nan) if keep else None
+    log_weight = None if lik is None else np.full(n, -np.inf)
+    buffers = _Buffers()
     at = 0
     for comp, count in zip(components, counts, strict=True):
         for start in range(0, count, _CHUNK):
             m = min(_CHUNK, count - start)
             rows = slice(at, at + m)
             at += m
+            own = None  # a t's own draws in speed coordinates: (distances, u)
+            Xc = X[rows]  # the chunk's draws are written in place (columns contiguous)
             if comp.kind == "t":
-                U = comp.draw(rng, m)
-                Xc = np.empty((m, model.dim))
+                U, q = comp.draw(rng, m, buffers)
                 for j in range(model.dim):
-                    Xc[:, j] = np.exp(U[j]) if comp.logs[j] else U[j]
+                    if comp.logs[j]:
+                        np.exp(U[j], out=Xc[:, j])
+                    else:
+                        Xc[:, j] = U[j]
                 first = U[0] if comp.tau else Xc[:, 0]
+                if not comp.tau:
+                    own = (q, U)
             else:
-                first, Xc = comp.draw(rng, m)
+                first, _ = comp.draw(rng, m, out=Xc)
             lp_eta = model.log_prior(Xc, start=1)
             if comp.kind != "prior":
                 if comp.tau:
                     Xc[:, 0], refused_here = model.speeds_of(first, Xc, lp_eta)
                     refused += int(np.count_nonzero(refused_here))
-                else:
+                elif own is None:  # (a t's speeds are in place already)
                     Xc[:, 0] = first
-            logp = lp_eta + model.coords[0].logpdf(Xc[:, 0])  # no speed: -inf
-            X[rows] = Xc
-            pred[rows] = np.nan
+            logp = model.coords[0].add_logpdf(Xc[:, 0], lp_eta.copy())  # no speed: -inf
             ok = np.flatnonzero(np.isfinite(logp))
             if ok.size < m:
+                pred[rows] = np.nan  # rows outside the support: no prediction
                 X[rows.start + np.flatnonzero(np.isnan(Xc[:, 0])), 0] = 0.0
                 if not ok.size:
                     continue
-                Xc, logp, lp_eta = Xc[ok], logp[ok], lp_eta[ok]
+                Xc = np.take(Xc.T, ok, axis=1).T  # columns kept contiguous
+                logp, lp_eta = logp[ok], lp_eta[ok]
+                if own is not None:
+                    own = (own[0][ok], own[1][:, ok])
             out = rows.start + ok if ok.size < m else rows
             p_c, logslope, s_p, bad = model.evaluate(Xc, slope=throw_z)
             refused += int(np.count_nonzero(bad))
@@ -974,39 +1141,84 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False) -> _Draws:
             # the mixture's density at each draw, in x: every component at the draw (the
             # throw coordinate tau = s_p, the model's throw)
             first = s_p if throw_z else Xc[:, 0]
-            in_gap = np.zeros(Xc.shape[0], bool)
+            in_gap = None
             if throw_z and not comp.tau:
                 # prior draws the throw-coordinate components cannot reach: the inverse
                 # refuses their throw (their density is 0 there)
                 _, in_gap = model.speeds_of(first, Xc, lp_eta)
                 gap[out] = in_gap
-            lq_mix = None
-            for j, other in live:
+            terms = []
+            distances = {}  # the t's of one shape share their distances (one product)
+            for log_share, other in live:
                 if other.kind == "prior":
-                    lq = logp
+                    lq = logp + log_share
                 else:
                     at_first = first if other.tau else Xc[:, 0]
                     if other.kind == "t":
-                        U = _to_u(Xc, at_first, other.logs)
-                        lq = other.logpdf(U) + _log_jacobian(U, other.logs)
+                        here = distances.get(id(other.shape))
+                        if here is None:
+                            if own is not None and other.shape is comp.shape:
+                                q, U = own  # the draw's own distance: no product
+                            else:
+                                U = _to_u(Xc, at_first, other.logs)
+                                q = other.shape.distance(U)
+                            here = distances[id(other.shape)] = (
+                                q, _log_jacobian(U, other.logs))
+                        lq = other.logpdf_at(here[0])
+                        lq += here[1]
                     else:
                         lq = other.log_density(at_first, Xc, lp_eta)
                     if other.tau:
                         lq += logslope
-                        lq[in_gap] = -np.inf
-                lq = lq + log_share[j]
-                lq_mix = lq if lq_mix is None else np.logaddexp(lq_mix, lq)
+                        if in_gap is not None:
+                            lq[in_gap] = -np.inf
+                    lq += log_share
+                terms.append(lq)
             with np.errstate(invalid="ignore"):
-                ratio = logp - lq_mix
+                ratio = logp - _log_sum_exp(terms)
             ratio[np.isnan(ratio) | bad] = -np.inf
             log_ratio[out] = ratio
-    return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all)
+            if lik is not None:
+                log_weight[out] = ratio + model.loglik(p_c, lik)
+    return _Draws(X, pred, log_ratio, refused, gap, s_p_all, slope_all, log_weight)
+
+
+def _logsumexp(x: np.ndarray) -> float:
+    """log(sum(exp(x))) of one array, shifted by its maximum (-inf for no terms or all
+    -inf, inf if any is inf): scipy's logsumexp without its checks and conversions, which
+    cost more than the sum on a pilot's few thousand draws."""
+    top = float(x.max()) if x.size else -math.inf
+    if not math.isfinite(top):
+        return top
+    return math.log(float(np.exp(x - top).sum())) + top
+
+
+def _log_sum_exp(terms) -> np.ndarray:
+    """log(sum_k exp(terms[k])) elementwise over a few arrays (a mixture's log density from
+    its components'), shifted by their maximum; -inf where every term is -inf. (Not
+    np.logaddexp: it is not vectorised, and costs ten times numpy's exp and log.)"""
+    if len(terms) == 1:
+        return terms[0]
+    top = np.maximum(terms[0], terms[1])
+    for t in terms[2:]:
+        np.maximum(top, t, out=top)
+    total = np.zeros_like(top)
+    scratch = np.empty_like(top)
+    with np.errstate(invalid="ignore"):  # -inf - -inf where every term is -inf
+        for t in terms:
+            np.subtract(t, top, out=scratch)
+            np.exp(scratch, out=scratch)
+            total += scratch
+    np.log(total, out=total)
+    total += top
+    np.copyto(total, top, where=~np.isfinite(top))
+    return total
 
 
 def _fit(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None,
          widen: float | None = None) -> _StudentT:
     """The t of :func:`_moments`, its covariance widened ``widen`` times."""
-    return _StudentT(*_moments(model, d, lw, tau), widen)
+    return _StudentT(_Shape(*_moments(model, d, lw, tau)), widen)
 
 
 def _moments(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None):
@@ -1045,16 +1257,23 @@ def _moments(model: _Model, d: _Draws, lw: np.ndarray, tau: bool | None = None):
     return mean, cov, logs, throw_z
 
 
-def _x_logpdf(model: _Model, comp, d: _Draws) -> np.ndarray:
+def _x_logpdf(model: _Model, comp, d: _Draws, distances=None) -> np.ndarray:
     """The log density of the proposal ``comp`` at the pilot's draws ``d`` (kept
-    geometry), in the draws' own coordinates (speed and parameters)."""
+    geometry), in the draws' own coordinates (speed and parameters). ``distances``: a dict
+    in which the t's of one shape share their distances (and Jacobian) at the draws."""
     X = d.X
     first = d.s_p if comp.tau else X[:, 0]
     if comp.kind == "t":
-        U = _to_u(X, first, comp.logs)
-        bad = ~np.isfinite(U).all(axis=0)
-        U[:, bad] = 0.0
-        lq = comp.logpdf(U) + _log_jacobian(U, comp.logs)
+        here = None if distances is None else distances.get(id(comp.shape))
+        if here is None:
+            U = _to_u(X, first, comp.logs)
+            bad = ~np.isfinite(U).all(axis=0)
+            U[:, bad] = 0.0
+            here = comp.shape.distance(U), _log_jacobian(U, comp.logs), bad
+            if distances is not None:
+                distances[id(comp.shape)] = here
+        q, jac, bad = here
+        lq = comp.logpdf_at(q) + jac
         lq[bad] = -np.inf
     elif comp.kind == "anchor":
         lq = comp.log_density(first, X, model.log_prior(X, start=1))
@@ -1073,13 +1292,14 @@ def _choose(model: _Model, d: _Draws, lw: np.ndarray, lq_pilot: np.ndarray, cand
     the best (they need no inverse)."""
     ok = np.isfinite(lw) & np.isfinite(lq_pilot)
     lw, lq_pilot = lw[ok], lq_pilot[ok]
-    first = 2 * logsumexp(lw) - math.log(ok.size)
+    first = 2 * _logsumexp(lw) - math.log(ok.size)
     scores = []
+    distances = {}
     for comp in candidates:
-        lq = _x_logpdf(model, comp, d)[ok]
+        lq = _x_logpdf(model, comp, d, distances)[ok]
         lq[np.isnan(lq)] = -np.inf
         with np.errstate(invalid="ignore", divide="ignore"):
-            second = logsumexp(2 * lw + lq_pilot - lq)
+            second = _logsumexp(2 * lw + lq_pilot - lq)
         scores.append(math.exp(min(first - second, 0.0)) if np.isfinite(second) else 0.0)
     best = int(np.argmax(scores))
     if candidates[best].tau:
@@ -1110,12 +1330,18 @@ def _power(base: np.ndarray, beta: float, ell: np.ndarray) -> np.ndarray:
 
 def ess(log_weights: np.ndarray) -> float:
     """Kish's effective sample size (sum w)^2 / sum w^2 of log weights (-inf: weight 0)."""
+    return _kish(log_weights)[1]
+
+
+def _kish(log_weights: np.ndarray):
+    """``(w, ess)``: the weights exp(lw - max lw) (None where no weight is positive) and
+    Kish's effective sample size (sum w)^2 / sum w^2."""
     lw = np.asarray(log_weights, float)
     top = lw.max() if lw.size else -math.inf
     if not math.isfinite(top):
-        return 0.0
+        return None, 0.0
     w = np.exp(lw - top)
-    return float(w.sum() ** 2 / np.einsum("i,i->", w, w))  # not BLAS: threads cost more
+    return w, float(w.sum() ** 2 / np.einsum("i,i->", w, w))  # not BLAS: threads cost more
 
 
 def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
@@ -1195,12 +1421,14 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
         with np.errstate(invalid="ignore"):
             lq_pilot = model.log_prior(d.X) - d.log_ratio
         candidates = [_Anchor(model)] if model.anchor else []
-        moments = {tau: _moments(model, d, lw, tau)
-                   for tau in ((True, False) if model.anchor == "throw" else (False,))}
-        for m in moments.values():
-            candidates += [_StudentT(*m, widen) for widen in _WIDENINGS]
+        shapes = {tau: _Shape(*_moments(model, d, lw, tau))
+                  for tau in ((True, False) if model.anchor == "throw" else (False,))}
+        for shape in shapes.values():
+            candidates += [_StudentT(shape, widen) for widen in _WIDENINGS]
         best, best_ess = _choose(model, d, lw, lq_pilot, candidates)
-        cover = _StudentT(*moments[best.tau], _BROAD)
+        # the broad t of the chosen one's moments: of one shape with it, so that one
+        # distance gives the density of both at every draw
+        cover = _StudentT(shapes[best.tau], _BROAD)
     n_prior = max(1, int(math.ceil(DEFENSIVE_SHARE * n))) if n > 1 else 0
     if cover is None:
         components, counts = [best, _Prior(model)], [n - n_prior, n_prior]
@@ -1208,7 +1436,7 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
         n_cover = int(math.ceil(_COVER_SHARE * n))
         components = [best, cover, _Prior(model)]
         counts = [n - n_prior - n_cover, n_cover, n_prior]
-    final = _draw(model, components, counts, rng(_MAX_STAGES + 1))
+    final = _draw(model, components, counts, rng(_MAX_STAGES + 1), lik=model.lik)
     if isinstance(best, _Anchor):
         name = (f"the {model.anchor}'s own error drawn"
                 + (" and solved with the exact inverse" if best.tau else ""))
@@ -1297,13 +1525,29 @@ def pareto_khat(log_weights) -> float:
     tail_len = int(math.ceil(min(0.2 * n, 3.0 * math.sqrt(n))))
     if n < 6 or tail_len < 5:
         return math.inf
-    part = np.partition(lw, n - tail_len - 1)
-    cutoff = part[n - tail_len - 1]
-    top = lw.max()
-    tail = np.sort(np.exp(part[n - tail_len:] - top) - math.exp(cutoff - top))
+    part = _largest(lw, tail_len + 1)
+    cutoff = part[0]
+    top = part.max()
+    tail = np.sort(np.exp(part[1:] - top) - math.exp(cutoff - top))
     if not tail[-1] > 0:
         return -math.inf  # the largest weights equal: no tail at all (equal weights)
     return _gpd_shape(tail)
+
+
+def _largest(x: np.ndarray, k: int) -> np.ndarray:
+    """The k largest elements of x (1 <= k <= x.size), partitioned: the smallest of them
+    first. A large x is first cut to the elements above a threshold that a subsample puts
+    below about its 2k largest (the same k elements, without partitioning all of x); where
+    the cut keeps fewer than k, all of x is partitioned."""
+    n = x.size
+    if n > 64 * k:
+        step = n // (16 * k)
+        sub = x[::step]
+        r = min(sub.size, 2 * k // step + 8)
+        cand = x[x >= np.partition(sub, sub.size - r)[sub.size - r]]
+        if cand.size >= k:
+            x, n = cand, cand.size
+    return np.partition(x, n - k)[n - k:]
 
 
 def _gpd_shape(x: np.ndarray) -> float:
@@ -1343,41 +1587,48 @@ def _weighted_quantiles(x, w, qs) -> np.ndarray:
     the draws inside the bracket are sorted (the weight below it is summed); the result is
     the same as from the full sort (which is used where a bracket misses)."""
     x = np.asarray(x, float)
-    qs = np.asarray(qs, float)
+    qs, repeat = np.unique(np.asarray(qs, float), return_inverse=True)  # each one once
     if x.size <= 2 * _SUMMARY_N:
-        return _Sorted(x, w).quantiles(qs)
+        return _Sorted(x, w).quantiles(qs)[repeat]
     stride = x.size // _SUMMARY_N
     sub = _Sorted(x[::stride], w[::stride])
     sub_ess = 1.0 / np.einsum("i,i->", sub.w, sub.w)
     total = float(w.sum())
     out = np.empty(qs.size)
+    masked = np.empty_like(w)  # w where x is below a bracket, else 0
     for i, q in enumerate(qs):
         margin = 8.0 * math.sqrt(max(q * (1.0 - q), 0.0) / sub_ess) + 4.0 / sub_ess
         lo, hi = sub.quantiles([max(q - margin, 0.0), min(q + margin, 1.0)])
-        inside = (x >= lo) & (x <= hi)
+        inside = np.flatnonzero((x >= lo) & (x <= hi))
         xb, wb = x[inside], w[inside]
-        order = np.argsort(xb, kind="stable")
+        order = np.argsort(xb)
         xb, wb = xb[order], wb[order]
-        below = float(w[x < lo].sum())
+        below = float(np.multiply(w, x < lo, out=masked).sum())  # no copy of half of w
         mid = (below + np.cumsum(wb) - 0.5 * wb) / total
         if q * 1.0 == 0.0 or q == 1.0 or not (mid.size and mid[0] <= q <= mid[-1]):
-            return _Sorted(x, w).quantiles(qs)  # the bracket missed: sort the sample
+            return _Sorted(x, w).quantiles(qs)[repeat]  # the bracket missed: sort the sample
         out[i] = np.interp(q, mid, xb)
-    return out
+    return out[repeat]
 
 
 class _Sorted:
     """A weighted sample sorted once: its quantiles, moments and the density at a bound."""
 
     def __init__(self, x, w):
-        x = np.asarray(x, float)
+        # a strided subsample gathered once: sorting and reordering it in place of the
+        # strided view costs twice as much
+        x = np.ascontiguousarray(x, dtype=float)
+        w = np.ascontiguousarray(w, dtype=float)
         keep = w > 0
         if not keep.all():
             x, w = x[keep], w[keep]
-        order = np.argsort(x, kind="stable")
+        order = np.argsort(x)
         self.x = x[order]
-        self.w = w[order] / w.sum()
-        self.mid = np.cumsum(self.w) - 0.5 * self.w
+        total = w.sum()
+        self.w = w[order]
+        self.w /= total
+        self.mid = np.cumsum(self.w)
+        self.mid -= 0.5 * self.w
         self.mean = float(np.einsum("i,i->", self.w, self.x))
         dx = self.x - self.mean
         self.sd = float(math.sqrt(max(np.einsum("i,i,i->", self.w, dx, dx), 0.0)))
@@ -1710,8 +1961,8 @@ def _impact_point(sd, span, items) -> _Coordinate | None:
 
 
 def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_pilot):
-    lw = d.log_ratio + model.loglik(d.pred, model.lik)
-    e = ess(lw)
+    lw = d.log_weight  # log_ratio + the log likelihood of model.lik
+    w, e = _kish(lw)
     if e < ESS_MIN:
         raise DomainError(
             f"the weighted sample has an effective size of {e:.0f} of {n} draws, below "
@@ -1727,7 +1978,6 @@ def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_p
             f"modes, or items that contradict each other: {', '.join(model.lik)}); with "
             f"n = {n} a larger n may also settle it", parameter="evidence", value=k,
             related=(*model.lik, "n"), valid=f"Pareto k <= {_k_max(n):.2f}")
-    w = np.exp(lw - lw.max())
     w /= w.sum()
     d.X.flags.writeable = False
     w.flags.writeable = False
@@ -1827,7 +2077,7 @@ def _check(model: _Model, d: _Draws, lw, item, seed, key, n_loo) -> EvidenceChec
         try:
             sub = model.without(item)
             dd, _, _ = _sample(sub, n_loo, n_loo, seed, key=key)
-            loo = dd.log_ratio + sub.loglik(dd.pred, sub.lik)
+            loo = dd.log_weight  # log_ratio + the log likelihood of sub.lik
             pred = dd.pred[:, column]
             if not (ess(loo) >= ESS_MIN and pareto_khat(loo) <= _k_max(loo.size)):
                 raise DomainError("unreliable", parameter="evidence")
