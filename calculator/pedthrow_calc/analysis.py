@@ -41,6 +41,7 @@ __all__ = [
     "VALIDATED_SPEED",
     "F_P_BOUNDS",
     "Comparison",
+    "CaseResult",
     "SpeedResult",
     "ThrowResult",
     "RestGap",
@@ -82,6 +83,26 @@ class Comparison:
     note: str = ""
 
 
+class CaseResult:
+    """What every result of a case shows of it: the case's units, collision and throw (the
+    throw as the user gave it, in the user's length unit)."""
+
+    case: Case
+
+    @property
+    def units(self) -> Units:
+        return self.case.units
+
+    @property
+    def collision(self) -> str:
+        return self.case.collision
+
+    @property
+    def throw(self) -> float:
+        """The throw as the user gave it [user length unit]."""
+        return self.case.throw
+
+
 def _comparison(key, label, equation, value_si, reason, kind, note="") -> Comparison:
     value = None if value_si is None or not math.isfinite(value_si) else float(value_si)
     return Comparison(key, label, equation, value, kind,
@@ -118,7 +139,7 @@ def _notes(collision, p, v_si, stuck) -> list[str]:
 
 
 @dataclass
-class SpeedResult:
+class SpeedResult(CaseResult):
     """Impact speed from a throw distance and its comparison with other methods (SI)."""
 
     case: Case
@@ -134,22 +155,9 @@ class SpeedResult:
     throw_uncertainty_si: float = pt.THROW_UNCERTAINTY  # the band's u, [m]
 
     @property
-    def units(self) -> Units:
-        return self.case.units
-
-    @property
-    def collision(self) -> str:
-        return self.case.collision
-
-    @property
     def speed(self) -> float:
         """The impact speed in the user's speed unit."""
         return self.units.from_si(self.speed_si, "speed")
-
-    @property
-    def throw(self) -> float:
-        """The throw as the user gave it [user length unit]."""
-        return self.case.throw
 
     @property
     def stuck(self) -> bool:
@@ -224,7 +232,7 @@ def compute_speed(case: Case, throw_uncertainty: float | None = None) -> SpeedRe
 
 
 @dataclass
-class ThrowResult:
+class ThrowResult(CaseResult):
     """Throw distance from an impact speed, with the intermediates of Eqs 1-10 (SI)."""
 
     case: Case
@@ -234,20 +242,13 @@ class ThrowResult:
     notes: list = field(default_factory=list)
 
     @property
-    def units(self) -> Units:
-        return self.case.units
-
-    @property
-    def collision(self) -> str:
-        return self.case.collision
-
-    @property
     def speed(self) -> float:
         """The impact speed as the user gave it [user speed unit]."""
         return self.case.speed
 
     @property
     def throw(self) -> float:
+        """The throw of the model at the speed [user length unit]."""
         return self.units.from_si(self.throw_si, "length")
 
 
@@ -435,7 +436,7 @@ def eq17(central: SpeedResult) -> dict:
 
 
 @dataclass
-class RangeResult:
+class RangeResult(CaseResult):
     """A speed range for a case; ``result`` is the core's SpeedRange (SI)."""
 
     case: Case
@@ -444,18 +445,6 @@ class RangeResult:
     sensitivity: object | None = None
     sample_file: str | None = None
     notes: list = field(default_factory=list)
-
-    @property
-    def units(self) -> Units:
-        return self.case.units
-
-    @property
-    def collision(self) -> str:
-        return self.case.collision
-
-    @property
-    def throw(self) -> float:
-        return self.case.throw
 
     @property
     def spreads(self) -> dict:
@@ -651,17 +640,13 @@ def write_sample(path, rng: RangeResult) -> int:
 
 
 @dataclass(frozen=True)
-class FitResult:
+class FitResult(CaseResult):
     """Eqs 22, 23 (with Eq 24's check) and 13 fitted to test data; ``fit`` is the core's
     TestDataFit (SI)."""
 
     case: Case
     data: TestData
     fit: object
-
-    @property
-    def units(self) -> Units:
-        return self.case.units
 
 
 def _fit_error(exc: ValueError, units: Units, data: TestData) -> InputError:

@@ -40,6 +40,7 @@ from . import published, startup
 from .analysis import (
     F_P_BOUNDS,
     VALIDATED_SPEED,
+    CaseResult,
     RangeResult,
     SpeedResult,
     case_curves,
@@ -313,7 +314,7 @@ class ComparisonRow:
 
 
 @dataclass
-class ReportCase:
+class ReportCase(CaseResult):
     """Everything a report shows, in the user's units; built by :func:`compute_report`."""
 
     case: Case
@@ -331,18 +332,6 @@ class ReportCase:
     default_spreads: bool
     command: str
     track_record: object = None  # pedthrow_calc.published.TrackRecord: the published tests
-
-    @property
-    def units(self) -> Units:
-        return self.case.units
-
-    @property
-    def collision(self) -> str:
-        return self.case.collision
-
-    @property
-    def throw(self) -> float:
-        return self.case.throw
 
     @property
     def speed(self) -> float:
