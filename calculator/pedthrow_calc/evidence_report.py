@@ -28,8 +28,6 @@ import pedthrow as pt
 from pedthrow.evidence import CONFLICT_LEVEL
 
 from . import layout as lay
-from .case import InputError, quiet_numerics
-from .files import write_atomically
 from .posterior import (
     Reconstruction,
     check_text,
@@ -39,7 +37,7 @@ from .posterior import (
     summary_line,
     value_text,
 )
-from .report import PAPER_SIZES, check_target, figure_style, ordinal, report_date
+from .report import check_output, ordinal, report_date, write_document
 
 __all__ = ["TITLE", "document", "evidence_blocks", "write_evidence_report"]
 
@@ -356,50 +354,19 @@ def write_evidence_report(path, r: Reconstruction, *, paper: str = "a4") -> Path
 
     InputError for a bad name or paper size; OSError when the file cannot be written (the
     target is then unchanged)."""
-    import logging
-
-    import matplotlib
+    import matplotlib  # noqa: F401 - the report is drawn with it
     import scipy
 
-    kind = check_target(path)
-    if paper not in PAPER_SIZES:
-        raise InputError("--paper", f"must be one of {', '.join(PAPER_SIZES)} (got {paper!r})")
+    kind = check_output(path, paper)
     date = report_date()
     versions = {"pedthrow": pt.__version__, "numpy": np.__version__,
                 "scipy": scipy.__version__}
-    reference = r.case.reference
-    title = f"{TITLE}: {reference}" if reference else TITLE
-    footer = "pedthrow reconstruct" + (f" · {reference}" if reference else "")
-    footer += f" · {date.strftime('%Y-%m-%d')}"
-    font_log = logging.getLogger("fontTools")  # subsetting DejaVu logs warnings: stderr
-    level = font_log.level                     # carries errors only
-    font_log.setLevel(logging.ERROR)
-    try:
-        with matplotlib.rc_context(), quiet_numerics():
-            matplotlib.rcdefaults()  # the same report whatever the user's matplotlibrc says
-            matplotlib.rcParams.update(figure_style())
-            blocks = document(r, date=date, versions=versions)
-            if kind == "pdf":
-                data = lay.pdf_bytes(
-                    [lay.Paragraph(TITLE, size=16, bold=True, grey=0),
-                     lay.Paragraph(SUBTITLE, size=8.5, grey=64), *blocks],
-                    size_mm=PAPER_SIZES[paper], footer=footer, date=date,
-                    identity=f"reconstruct\n{r.case.text}\n{r.case.digest}\n{paper}\n"
-                             f"{versions}\n{summary_line(r)}",
-                    metadata={"title": title, "keywords": "pedestrian throw, impact speed, "
-                              "evidence, posterior, accident reconstruction",
-                              "subject": "Brach & Han throw model (SAE 2001-01-0898): the "
-                              "posterior of the impact speed from all the evidence",
-                              "creator": f"pedthrow {versions['pedthrow']} (pedthrow "
-                                         "reconstruct)"})
-                with write_atomically(path, "wb") as handle:
-                    handle.write(data)
-            else:
-                text = lay.html_text(blocks, title=title, heading=TITLE, subtitle=SUBTITLE,
-                                     generator=f"pedthrow {versions['pedthrow']}",
-                                     footer=footer)
-                with write_atomically(path, "w") as handle:
-                    handle.write(text)
-    finally:
-        font_log.setLevel(level)
-    return Path(path)
+    return write_document(
+        path, kind, lambda: document(r, date=date, versions=versions), paper=paper,
+        heading=TITLE, subtitle=SUBTITLE, command="reconstruct", reference=r.case.reference,
+        date=date, version=versions["pedthrow"],
+        identity=f"reconstruct\n{r.case.text}\n{r.case.digest}\n{paper}\n{versions}\n"
+                 f"{summary_line(r)}",
+        keywords="pedestrian throw, impact speed, evidence, posterior, accident reconstruction",
+        subject="Brach & Han throw model (SAE 2001-01-0898): the posterior of the impact "
+                "speed from all the evidence")

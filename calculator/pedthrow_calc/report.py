@@ -67,11 +67,13 @@ __all__ = [
     "PAPER_SIZES",
     "REPORT_SUFFIXES",
     "ReportCase",
+    "check_output",
     "check_target",
     "compute_report",
     "document",
     "report_of",
     "report_format",
+    "write_document",
     "write_report",
 ]
 
@@ -279,11 +281,6 @@ def report_date() -> _dt.datetime:
     """The time a report is dated (now, or SOURCE_DATE_EPOCH), for the other reports of the
     calculator (:mod:`pedthrow_calc.evidence_report`): one rule for every report."""
     return _report_date()
-
-
-def figure_style() -> dict:
-    """The matplotlib settings every report's figures are drawn with."""
-    return dict(_RC)
 
 
 # ------------------------------------------------------------------------------ the data
@@ -848,22 +845,35 @@ _RC = {
 }
 
 
-def write_report(path, rep: ReportCase, *, paper: str = "a4") -> Path:
-    """Write the report to ``path`` (.pdf or .html) whole or not at all; returns the path.
-
-    ``paper`` is ``"a4"`` or ``"letter"`` (PDF). InputError for a bad name or paper size;
-    OSError when the file cannot be written (the target is then unchanged).
-    """
+def check_output(path, paper: str) -> str:
+    """The format of the report file ``path`` (:func:`check_target`) after checking ``paper``,
+    ``"a4"`` or ``"letter"``: InputError naming ``-o`` or ``--paper``."""
     kind = check_target(path)
     if paper not in PAPER_SIZES:
         raise InputError("--paper", f"must be one of {', '.join(PAPER_SIZES)} (got {paper!r})")
+    return kind
+
+
+def write_document(path, kind: str, blocks_of, *, paper: str, heading: str, subtitle: str,
+                   command: str, reference: str, date: _dt.datetime, version: str,
+                   identity: str, keywords: str, subject: str,
+                   html_footer: str | None = None) -> Path:
+    """Write a report of the calculator to ``path`` whole or not at all; returns the path.
+
+    ``kind`` is the file's format (:func:`check_output`); ``blocks_of()`` gives the blocks
+    (:mod:`pedthrow_calc.layout`), called with the reports' figure style whatever the user's
+    matplotlibrc says. The PDF is headed by ``heading`` and ``subtitle`` on ``paper`` with
+    the footer ``pedthrow COMMAND · REFERENCE · DATE`` (the HTML's: ``html_footer``, or the
+    same), its metadata from ``reference``, ``keywords``, ``subject`` and ``version``, and
+    ``identity`` what makes its bytes its own (:func:`pedthrow_calc.layout.pdf_bytes`).
+    OSError when the file cannot be written (the target is then unchanged)."""
     import logging
 
     import matplotlib
 
-    footer = "pedthrow report" + (f" · {rep.case_reference}" if rep.case_reference else "")
-    footer += f" · {rep.date.strftime('%Y-%m-%d')}"
-    title = f"{TITLE}: {rep.case_reference}" if rep.case_reference else TITLE
+    footer = f"pedthrow {command}" + (f" · {reference}" if reference else "")
+    footer += f" · {date.strftime('%Y-%m-%d')}"
+    title = f"{heading}: {reference}" if reference else heading
     # fontTools, subsetting the embedded font, logs warnings about DejaVu's tables: stderr
     # carries errors only
     font_log = logging.getLogger("fontTools")
@@ -873,28 +883,40 @@ def write_report(path, rep: ReportCase, *, paper: str = "a4") -> Path:
         with matplotlib.rc_context(), quiet_numerics():
             matplotlib.rcdefaults()  # the same report whatever the user's matplotlibrc says
             matplotlib.rcParams.update(_RC)
-            blocks = document(rep)
+            blocks = blocks_of()
             if kind == "pdf":
                 data = lay.pdf_bytes(
-                    [lay.Paragraph(TITLE, size=16, bold=True, grey=0),
-                     lay.Paragraph(SUBTITLE, size=8.5, grey=64), *blocks],
-                    size_mm=PAPER_SIZES[paper], footer=footer, date=rep.date,
-                    identity=f"{rep.command}\n{rep.case_reference}\n{paper}\n{rep.versions}",
-                    metadata={"title": title, "keywords": "pedestrian throw, impact speed, "
-                              "accident reconstruction",
-                              "subject": "Brach & Han throw model (SAE 2001-01-0898): impact "
-                              "speed, range, comparison and sensitivity",
-                              "creator": f"pedthrow {rep.versions['pedthrow']} (pedthrow "
-                              "report)"})
+                    [lay.Paragraph(heading, size=16, bold=True, grey=0),
+                     lay.Paragraph(subtitle, size=8.5, grey=64), *blocks],
+                    size_mm=PAPER_SIZES[paper], footer=footer, date=date, identity=identity,
+                    metadata={"title": title, "keywords": keywords, "subject": subject,
+                              "creator": f"pedthrow {version} (pedthrow {command})"})
                 with write_atomically(path, "wb") as handle:
                     handle.write(data)
             else:
-                text = lay.html_text(blocks, title=title, heading=TITLE, subtitle=SUBTITLE,
-                                     generator=f"pedthrow {rep.versions['pedthrow']}",
-                                     footer=f"pedthrow report · "
-                                     f"{rep.date.strftime('%Y-%m-%d')}")
+                text = lay.html_text(blocks, title=title, heading=heading, subtitle=subtitle,
+                                     generator=f"pedthrow {version}",
+                                     footer=footer if html_footer is None else html_footer)
                 with write_atomically(path, "w") as handle:
                     handle.write(text)
-            return Path(path)
     finally:
         font_log.setLevel(level)
+    return Path(path)
+
+
+def write_report(path, rep: ReportCase, *, paper: str = "a4") -> Path:
+    """Write the report to ``path`` (.pdf or .html) whole or not at all; returns the path.
+
+    ``paper`` is ``"a4"`` or ``"letter"`` (PDF). InputError for a bad name or paper size;
+    OSError when the file cannot be written (the target is then unchanged).
+    """
+    kind = check_output(path, paper)
+    return write_document(
+        path, kind, lambda: document(rep), paper=paper, heading=TITLE, subtitle=SUBTITLE,
+        command="report", reference=rep.case_reference, date=rep.date,
+        version=rep.versions["pedthrow"],
+        identity=f"{rep.command}\n{rep.case_reference}\n{paper}\n{rep.versions}",
+        keywords="pedestrian throw, impact speed, accident reconstruction",
+        subject="Brach & Han throw model (SAE 2001-01-0898): impact speed, range, comparison "
+                "and sensitivity",
+        html_footer=f"pedthrow report · {rep.date.strftime('%Y-%m-%d')}")
