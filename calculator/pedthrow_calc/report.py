@@ -60,7 +60,14 @@ from .case import (
     quiet_numerics,
 )
 from .files import write_atomically
-from .text import band_text, conditioning_in, format_value, sensitivity_rows, unit_label
+from .text import (
+    band_text,
+    conditioning_in,
+    format_value,
+    percentile_tag,
+    sensitivity_rows,
+    unit_label,
+)
 
 __all__ = [
     "DEFAULT_SPREADS",
@@ -338,11 +345,9 @@ class ReportCase(CaseResult):
     def percentile_rows(self) -> list[tuple[str, float]]:
         """(name of the percentile, speed [user unit]) for every percentile asked for."""
         r = self.range_result.result
-        low_q, high_q = min(r.percentiles), max(r.percentiles)
         rows = []
         for q, v in zip(r.percentiles, r.speeds, strict=True):
-            tag = "median" if q == 50 else ("low" if q == low_q and q < 50 else (
-                "high" if q == high_q and q > 50 else ""))
+            tag = percentile_tag(q, r.percentiles)
             name = f"{ordinal(q)} percentile" + (f" ({tag})" if tag else "")
             rows.append((name, self.range_result.speed(float(v))))
         return rows

@@ -19,8 +19,8 @@ from .case import MODEL_PARAMETERS, SPEED_UNIT_NAMES, Units, ordinal, percentile
 
 __all__ = ["format_value", "unit_label", "parameters_in", "format_speed", "speed_json",
            "conditioning_in", "conditioning_line", "band_text", "format_throw", "throw_json",
-           "format_range", "range_json", "format_fit", "fit_json", "format_rest_gap",
-           "rest_gap_json", "json_text"]
+           "format_range", "range_json", "percentile_tag", "format_fit",
+           "fit_json", "format_rest_gap", "rest_gap_json", "json_text"]
 
 _DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1,
              "°": 1, "s": 3, "": 3, "m/s^2": 2, "m/s²": 2}
@@ -262,6 +262,18 @@ def _parameter_lines(parameters: dict, given, units: Units, collision: str,
     return lines
 
 
+def _note_lines(notes) -> list:
+    return ["", "Notes:", *(f"  - {n}" for n in notes)] if notes else []
+
+
+def _case_text(lines: list, r, d: dict, spread=None) -> str:
+    """A result's text: ``lines``, then the model parameters of its JSON ``d`` (those given
+    marked, and with ``spread`` those with a spread) and the result's notes."""
+    parameters = _parameter_lines(d["parameters"], _given_marks(r.case), r.units, r.collision,
+                                  spread=spread)
+    return "\n".join([*lines, "", *parameters, *_note_lines(r.notes)])
+
+
 def _given_marks(case) -> set:
     """The parameters to mark as given: those typed (the bilinear x_L is not an option's)."""
     return {name for name in case.typed if name not in ("throw", "speed")}
@@ -308,12 +320,8 @@ def format_speed(r: SpeedResult) -> str:
         "",
         "Intermediate quantities at v_c0",
         *_component_lines(d["components"], u),
-        "",
-        *_parameter_lines(d["parameters"], _given_marks(r.case), u, r.collision),
     ]
-    if r.notes:
-        lines += ["", "Notes:", *(f"  - {n}" for n in r.notes)]
-    return "\n".join(lines)
+    return _case_text(lines, r, d)
 
 
 def format_throw(r: ThrowResult) -> str:
@@ -331,12 +339,8 @@ def format_throw(r: ThrowResult) -> str:
         "",
         "Comparison, same speed",
         *_comparison_lines(d["comparison"]),
-        "",
-        *_parameter_lines(d["parameters"], _given_marks(r.case), u, r.collision),
     ]
-    if r.notes:
-        lines += ["", "Notes:", *(f"  - {n}" for n in r.notes)]
-    return "\n".join(lines)
+    return _case_text(lines, r, d)
 
 
 # ------------------------------------------------------------------ the other commands
@@ -446,6 +450,16 @@ def table_columns(units: Units, v, s_p, comps) -> tuple[list[str], list[list[flo
 # ------------------------------------------------------------------ ranges
 
 
+def percentile_tag(q: float, percentiles) -> str:
+    """What the percentile ``q`` of ``percentiles`` is to a range: ``"median"`` (the 50th),
+    ``"low"`` (the lowest, below 50), ``"high"`` (the highest, above 50), else ``""``."""
+    if q == 50:
+        return "median"
+    if q == min(percentiles) and q < 50:
+        return "low"
+    return "high" if q == max(percentiles) and q > 50 else ""
+
+
 def sensitivity_rows(rng: RangeResult) -> list[dict]:
     """The one-at-a-time rows of a range's sensitivity, in user units."""
     if rng.sensitivity is None:
@@ -535,11 +549,9 @@ def format_range(rng: RangeResult) -> str:
         "",
         f"  {'percentile':<12} {'speed':>12}",
     ]
-    low_q, high_q = min(r.percentiles), max(r.percentiles)
     for q, v in zip(r.percentiles, r.speeds, strict=True):
-        tag = "low" if q == low_q and q < 50 else ("high" if q == high_q and q > 50 else "")
-        tag = "median" if q == 50 else tag
-        lines.append(f"  {percentile_label(q):>9} %  {fmt(rng.speed(v), u.speed):>12}   {tag}")
+        lines.append(f"  {percentile_label(q):>9} %  {fmt(rng.speed(v), u.speed):>12}   "
+                     f"{percentile_tag(q, r.percentiles)}")
     lines += [
         f"  {'RANGE':<12} {fmt(d['low'], u.speed)} - {fmt(d['median'], u.speed)} - "
         f"{fmt(d['high'], u.speed)}   (low - median - high)",
@@ -581,11 +593,7 @@ def format_range(rng: RangeResult) -> str:
     if rng.sample_file:
         without = f" ({r.ill_conditioned:,} without a speed: nan)" if r.ill_conditioned else ""
         lines += ["", f"draws written to {rng.sample_file}{without}"]
-    lines += ["", *_parameter_lines(d["parameters"], _given_marks(rng.case), u, rng.collision,
-                                    spread=rng.spreads)]
-    if rng.notes:
-        lines += ["", "Notes:", *(f"  - {n}" for n in rng.notes)]
-    return "\n".join(lines)
+    return _case_text(lines, rng, d, spread=rng.spreads)
 
 
 # ------------------------------------------------------------------ fits
@@ -732,7 +740,4 @@ def format_fit(r: dict, units: Units) -> str:
         f"  residuals: mean {fmt(idx['residuals']['mean'], L)}, "
         f"sd {fmt(idx['residuals']['sd'], L)}",
     ]
-    notes = [*m["notes"], *rec["notes"]]
-    if notes:
-        lines += ["", "Notes:", *(f"  - {n}" for n in notes)]
-    return "\n".join(lines)
+    return "\n".join(lines + _note_lines([*m["notes"], *rec["notes"]]))
