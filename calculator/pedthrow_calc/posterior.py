@@ -22,7 +22,7 @@ from pedthrow.evidence import CONFLICT_LEVEL
 from .case import quiet_numerics
 from .casefile import QUANTITIES, EvidenceCase
 from .report import ordinal
-from .text import format_value
+from .text import format_value, speed_summary
 
 __all__ = [
     "Reconstruction",
@@ -225,16 +225,7 @@ def reconstruction_json(r: Reconstruction) -> dict:
         "case": {"reference": case.reference, "date": case.date or None,
                  "description": case.description, "collision": case.collision},
         "units": {**u.as_dict(), "a_2": "g"},
-        "speed": {
-            "prior": speed["prior"],
-            "percentiles": [{"percentile": q, "speed": r.speed(v)}
-                            for q, v in zip(p.percentiles, p.speed_percentiles, strict=True)],
-            "low": r.speed(p.low),
-            "median": r.speed(p.median),
-            "high": r.speed(p.high),
-            "mean": r.speed(p.mean),
-            "sd": r.speed(p.sd),
-        },
+        "speed": {"prior": speed["prior"], **speed_summary(p, p.speed_percentiles, r.speed)},
         "n": p.n,
         "seed": p.seed,
         "ess": p.ess,

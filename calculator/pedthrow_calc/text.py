@@ -19,7 +19,7 @@ from .case import MODEL_PARAMETERS, SPEED_UNIT_NAMES, Units, ordinal, percentile
 
 __all__ = ["format_value", "unit_label", "parameters_in", "format_speed", "speed_json",
            "conditioning_in", "conditioning_line", "band_text", "format_throw", "throw_json",
-           "format_range", "range_json", "percentile_tag", "format_fit",
+           "format_range", "range_json", "percentile_tag", "speed_summary", "format_fit",
            "fit_json", "format_rest_gap", "rest_gap_json", "json_text"]
 
 _DECIMALS = {"m/s": 2, "km/h": 1, "mph": 1, "m": 2, "ft": 2, "kg": 0, "lb": 0, "deg": 1,
@@ -460,6 +460,18 @@ def percentile_tag(q: float, percentiles) -> str:
     return "high" if q == max(percentiles) and q > 50 else ""
 
 
+def speed_summary(dist, speeds, speed) -> dict:
+    """A distribution of the speed as its JSON gives it: ``percentiles`` (each with its
+    ``speed``), ``low``, ``median``, ``high``, ``mean`` and ``sd``; ``dist`` has the
+    percentiles and the summary (the core's SpeedRange or Posterior, SI), ``speeds`` the
+    speeds at the percentiles, ``speed`` converts a speed to the user's unit."""
+    return {
+        "percentiles": [{"percentile": q, "speed": speed(v)}
+                        for q, v in zip(dist.percentiles, speeds, strict=True)],
+        **{key: speed(getattr(dist, key)) for key in ("low", "median", "high", "mean", "sd")},
+    }
+
+
 def sensitivity_rows(rng: RangeResult) -> list[dict]:
     """The one-at-a-time rows of a range's sensitivity, in user units."""
     if rng.sensitivity is None:
@@ -503,13 +515,7 @@ def range_json(rng: RangeResult) -> dict:
                   "(pedthrow.speed_range)",
         "samples": r.n,
         "seed": r.seed,
-        "percentiles": [{"percentile": q, "speed": rng.speed(v)}
-                        for q, v in zip(r.percentiles, r.speeds, strict=True)],
-        "low": rng.speed(r.low),
-        "median": rng.speed(r.median),
-        "high": rng.speed(r.high),
-        "mean": rng.speed(r.mean),
-        "sd": rng.speed(r.sd),
+        **speed_summary(r, r.speeds, rng.speed),
         "deterministic_speed": rng.speed(r.deterministic),
         "ill_conditioned": r.ill_conditioned,
         "ill_conditioned_note": "draws where the throw does not determine the speed "
