@@ -19,12 +19,12 @@ import math
 import os
 import re
 import sys
-import textwrap
 from pathlib import Path
 
 import pedthrow as pt
 
 from . import startup, text
+from ._commands import json_option, subcommand
 from .analysis import (
     compute_feq,
     compute_fit,
@@ -173,10 +173,6 @@ def _model_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _json_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--json", action="store_true", help="print the result as JSON")
-
-
 def _png_option(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--png", metavar="FILE", help=f"also write {what} as PNG")
 
@@ -185,19 +181,7 @@ def _case_options(parser: argparse.ArgumentParser) -> None:
     """The options of a command that computes a case of the model: units, model, JSON."""
     _units_options(parser)
     _model_options(parser)
-    _json_option(parser)
-
-
-def _command(sub, name: str, help_: str, description: str, examples: list[str]) -> Parser:
-    """A subcommand's parser, its description wrapped and its examples as the epilog."""
-    return sub.add_parser(
-        name,
-        help=help_,
-        description=textwrap.fill(description, 88),
-        epilog="examples:\n" + "\n".join(f"  {e}" for e in examples),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        allow_abbrev=False,
-    )
+    json_option(parser)
 
 
 # One function per command: its parser, arguments and handler. A new command is one such
@@ -260,7 +244,7 @@ def _png(args, result) -> None:
 # COMMANDS (below), in the order `pedthrow --help` shows them.
 
 def _speed_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "speed",
         "impact speed from a throw distance, with Eq 12 indices and Searle's bounds",
@@ -278,12 +262,12 @@ def _speed_command(sub) -> None:
             "pedthrow speed 18.78 --png case.png                 with the throw-speed figure",
             "pedthrow speed 61.6 --units mph --throw-uncertainty 1   the speeds of 61.6 +- 1 ft",
         ],
+        _speed,
     )
     p.add_argument("throw", metavar="THROW", help="throw distance s_p, in the length unit")
     _throw_uncertainty_option(p)
     _case_options(p)
     _png_option(p, "the throw-speed figure")
-    p.set_defaults(handler=_speed)
 
 
 def _throw_uncertainty_option(parser: argparse.ArgumentParser) -> None:
@@ -317,7 +301,7 @@ def _speed(args) -> int:
 
 
 def _throw_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "throw",
         "throw distance from an impact speed, with flight time, range, slide, x_L",
@@ -329,11 +313,11 @@ def _throw_command(sub) -> None:
             "pedthrow throw 50 --units km/h",
             "pedthrow throw 30 --units mph --collision forward --json",
         ],
+        _throw,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed v_c0, >= 0")
     _case_options(p)
     _png_option(p, "the throw-speed figure")
-    p.set_defaults(handler=_throw)
 
 def _throw(args) -> int:
     result = compute_throw(_case_of(args, speed=args.speed))
@@ -348,18 +332,18 @@ def _throw(args) -> int:
 
 
 def _feq_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "feq",
         "throw-distance drag index f_eq = v^2 / (2 g s_p), Eq 13",
         "The throw-distance drag index f_eq = v_c0^2 / (2 g s_p) of Eq 13.",
         ["pedthrow feq 13.89 18.78", "pedthrow feq 50 18.78 --units km/h"],
+        _feq,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, >= 0")
     p.add_argument("throw", metavar="THROW", help="throw distance, > 0")
     _units_options(p)
-    _json_option(p)
-    p.set_defaults(handler=_feq)
+    json_option(p)
 
 def _feq(args) -> int:
     units = _units_of(args)
@@ -376,7 +360,7 @@ def _feq(args) -> int:
 
 
 def _hill_fp_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "hill-fp",
         "pedestrian drag factor from a sliding test (Hill), Eq 21 and Eq 19",
@@ -384,6 +368,7 @@ def _hill_fp_command(sub) -> None:
         "RELEASE_SPEED (horizontally, from --height) slides SLIDE to rest: Eq 21, corrected "
         "for the ground impact, beside Hill's uncorrected Eq 19.",
         ["pedthrow hill-fp 8 4", "pedthrow hill-fp 18 13 --units mph --height 0.33"],
+        _hill_fp,
     )
     p.add_argument("release_speed", metavar="RELEASE_SPEED", help="release speed, >= 0")
     p.add_argument("slide", metavar="SLIDE", help="slide from first ground contact, > 0")
@@ -391,8 +376,7 @@ def _hill_fp_command(sub) -> None:
                    help="release height of the body, 0 to 5 m (default 0.1 m, the release "
                         "height of Hill's tests as the paper describes them)")
     _units_options(p)
-    _json_option(p)
-    p.set_defaults(handler=_hill_fp)
+    json_option(p)
 
 def _hill_fp(args) -> int:
     units = _units_of(args)
@@ -412,7 +396,7 @@ def _hill_fp(args) -> int:
 
 
 def _rest_gap_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "rest-gap",
         "vehicle travel to rest and its distance to the pedestrian's rest, Eq 11",
@@ -424,6 +408,7 @@ def _rest_gap_command(sub) -> None:
             "pedthrow rest-gap 50 --units km/h --s-1 5 --a-2 0.7",
             "pedthrow rest-gap 50 --units km/h --throw 15.4 --json",
         ],
+        _rest_gap,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, > 0")
     p.add_argument("--s-1", "--s_1", dest="s_1", default="0",
@@ -433,7 +418,6 @@ def _rest_gap_command(sub) -> None:
     p.add_argument("--throw", default=None,
                    help="measured throw distance s_p (default: the model's)")
     _case_options(p)
-    p.set_defaults(handler=_rest_gap)
 
 def _rest_gap(args) -> int:
     units = _units_of(args)
@@ -452,7 +436,7 @@ def _rest_gap(args) -> int:
 
 
 def _table_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "table",
         "a speed-throw table as CSV",
@@ -464,6 +448,7 @@ def _table_command(sub) -> None:
             "pedthrow table --units km/h --from 20 --to 80 --step 10",
             "pedthrow table --by throw --units mph --output throws.csv",
         ],
+        _table,
     )
     p.add_argument("--by", choices=("speed", "throw"), default="speed",
                    help="tabulate throw by speed (default) or speed by throw")
@@ -473,7 +458,6 @@ def _table_command(sub) -> None:
     p.add_argument("--output", metavar="FILE", default=None,
                    help="write to FILE instead of standard output")
     _case_options(p)
-    p.set_defaults(handler=_table)
 
 
 TABLE_ROWS = 100_000
@@ -536,7 +520,7 @@ def _table(args) -> int:
 
 
 def _range_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "range",
         "speed range for a throw (Monte Carlo over spreads of the parameters), sensitivity",
@@ -560,12 +544,12 @@ def _range_command(sub) -> None:
             "pedthrow range 18.78 --preset fig6 --samples 20000 --seed 7 --percentiles 2.5,50,97.5",
             "pedthrow range 18.78 --preset fig6 --sample-out draws.csv --json",
         ],
+        _range,
     )
     p.add_argument("throw", metavar="THROW", help="measured throw distance s_p, in the length "
                    "unit (its spread: --spread throw=SD)")
     _spread_options(p)
     _case_options(p)
-    p.set_defaults(handler=_range)
 
 
 def _spread_options(p: argparse.ArgumentParser) -> None:
@@ -640,7 +624,7 @@ def _range(args) -> int:
 
 
 def _report_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "report",
         "the case report: inputs, speed and range, comparison, sensitivity, figures (PDF/HTML)",
@@ -665,6 +649,7 @@ def _report_command(sub) -> None:
             "--paper letter -o case.pdf",
             "pedthrow report 18.78 --phi -2 --spread phi=0.5 --spread f_p=0.05 -o case.html",
         ],
+        _report,
     )
     p.add_argument("throw", metavar="THROW", help="measured throw distance s_p, in the length "
                    "unit (its spread: --spread throw=SD)")
@@ -678,7 +663,6 @@ def _report_command(sub) -> None:
     _monte_carlo_options(p)
     _units_options(p)
     _model_options(p)
-    p.set_defaults(handler=_report)
 
 def _report(args) -> int:
     from .report import check_target, compute_report, summary_line, write_report
@@ -703,7 +687,7 @@ def _report(args) -> int:
 
 
 def _fit_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "fit",
         "fit the model to staged-test data in a CSV file: Eqs 22, 23, 24 and 13",
@@ -724,6 +708,7 @@ def _fit_command(sub) -> None:
             "pedthrow fit tests.csv --bounds f_p=0.6:0.9 --B-bounds 0:inf",
             "pedthrow fit tests.csv --fit f_p,theta,h --h 1.1     ignored: h is fitted",
         ],
+        _fit,
     )
     p.add_argument("file", metavar="FILE", help="CSV with the columns speed and throw")
     p.add_argument("--fit", default=None, metavar="NAMES",
@@ -737,7 +722,6 @@ def _fit_command(sub) -> None:
                    "Table 3 seems to have)")
     _png_option(p, "the data and fitted curves")
     _case_options(p)
-    p.set_defaults(handler=_fit)
 
 def _fit(args) -> int:
     units = _units_of(args)
@@ -760,16 +744,16 @@ def _fit(args) -> int:
 
 
 def _workbooks_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "workbooks",
         "write the template workbooks (Excel) into a directory",
         "Write the template workbooks into DIRECTORY (created if missing).",
         ["pedthrow workbooks out/"],
+        _workbooks,
     )
     p.add_argument("directory", metavar="DIRECTORY", help="where to write the workbooks")
-    _json_option(p)
-    p.set_defaults(handler=_workbooks)
+    json_option(p)
 
 def _workbooks(args) -> int:
     try:
@@ -796,17 +780,17 @@ def _workbooks(args) -> int:
 
 
 def _window_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "window",
         "open the desktop window (speed from throw, updated as you type)",
         "Open the desktop calculator window: the same inputs and presets; the speed and "
         "its comparison update as you type.",
         ["pedthrow window", "pedthrow window --units km/h"],
+        _window,
     )
     p.add_argument("--units", choices=SPEED_UNIT_NAMES, default="km/h",
                    help="initial unit system (default km/h)")
-    p.set_defaults(handler=_window)
 
 def _window(args) -> int:
     from .gui import run

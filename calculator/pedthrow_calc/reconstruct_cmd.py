@@ -16,49 +16,48 @@ one line on standard error naming the file, the line and the key, with exit stat
 from __future__ import annotations
 
 import argparse
-import textwrap
+
+from ._commands import json_option, subcommand
 
 __all__ = ["add_parser", "run"]
 
 NAME = "reconstruct"
-PROG = f"pedthrow {NAME}"
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Add ``reconstruct`` to the ``pedthrow`` command's subparsers; returns its parser."""
-    p = subparsers.add_parser(
+    p = subcommand(
+        subparsers,
         NAME,
-        help="the impact speed from all the evidence of a case file (throw, ground "
-             "contact, rest positions, a speed), with its checks",
-        description=textwrap.fill(
-            "The posterior of the impact speed given every item of evidence in CASE (a TOML "
-            "case file: its units, collision type, each item with its value, sd and source, "
-            "the impact point's uncertainty, the priors, the fixed parameters, n and seed): "
-            "the speed at the percentiles, the effective sample size and Pareto k of the "
-            "weights, where the true point of impact lay, each item's check against the "
-            "others, and every conflict (pedthrow.reconstruct). Start from the example: "
-            "pedthrow reconstruct --example > case.toml. A bad case file, or a posterior "
-            "too poorly sampled to give a range, exits 2 with one line naming the key.", 88),
-        epilog="examples:\n"
-               "  pedthrow reconstruct --example > case.toml     a commented case to edit\n"
-               "  pedthrow reconstruct case.toml\n"
-               "  pedthrow reconstruct case.toml --json\n"
-               "  pedthrow reconstruct case.toml --report case.pdf\n"
-               "  pedthrow reconstruct case.toml --report case.html --paper letter",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        allow_abbrev=False,
+        "the impact speed from all the evidence of a case file (throw, ground contact, rest "
+        "positions, a speed), with its checks",
+        "The posterior of the impact speed given every item of evidence in CASE (a TOML case "
+        "file: its units, collision type, each item with its value, sd and source, the impact "
+        "point's uncertainty, the priors, the fixed parameters, n and seed): the speed at the "
+        "percentiles, the effective sample size and Pareto k of the weights, where the true "
+        "point of impact lay, each item's check against the others, and every conflict "
+        "(pedthrow.reconstruct). Start from the example: pedthrow reconstruct --example > "
+        "case.toml. A bad case file, or a posterior too poorly sampled to give a range, exits "
+        "2 with one line naming the key.",
+        [
+            "pedthrow reconstruct --example > case.toml     a commented case to edit",
+            "pedthrow reconstruct case.toml",
+            "pedthrow reconstruct case.toml --json",
+            "pedthrow reconstruct case.toml --report case.pdf",
+            "pedthrow reconstruct case.toml --report case.html --paper letter",
+        ],
+        run,
     )
     p.add_argument("case", metavar="CASE", nargs="?", default=None,
                    help="the case file (TOML, UTF-8)")
     p.add_argument("--example", action="store_true",
                    help="print a commented case file to start from, and nothing else")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    json_option(p)
     p.add_argument("--report", metavar="FILE", default=None,
                    help="also write the case report: FILE.pdf, or FILE.html (figures "
                         "embedded); written whole or not at all")
     p.add_argument("--paper", choices=("a4", "letter"), default="a4",
                    help="page size of the PDF report (default a4)")
-    p.set_defaults(handler=run)
     return p
 
 
