@@ -204,8 +204,16 @@ def _case_of(args, **positional):
                      **positional)
 
 
-def _print_json(data) -> None:
-    print(text.json_text(data))
+def _show(args, json_of, text_of, *, figure: str | None = None) -> int:
+    """Print a command's answer: ``json_of()`` as JSON with --json, else ``text_of()`` (and
+    where --png wrote the ``figure``, that it did); returns the exit status, 0."""
+    if args.json:
+        print(text.json_text(json_of()))
+    else:
+        print(text_of())
+        if figure:
+            print(f"\nfigure written to {figure}")
+    return 0
 
 
 @contextlib.contextmanager
@@ -230,13 +238,14 @@ def _figures(option: str):
     return write_case_figure, write_fit_figure
 
 
-def _png(args, result) -> None:
-    """``--png FILE``: the throw-speed figure of a speed or throw result."""
+def _png(args, *data, fit: bool = False) -> None:
+    """``--png FILE``: the throw-speed figure of a speed or throw result, or with ``fit``
+    the figure of a fit (its result and JSON), written whole or not at all."""
     if not args.png:
         return
-    write_case_figure, _ = _figures("--png")
+    write_case_figure, write_fit_figure = _figures("--png")
     with _writing("--png", args.png), write_atomically(args.png, "wb") as f:
-        write_case_figure(f, result)
+        (write_fit_figure if fit else write_case_figure)(f, *data)
 
 
 # ---------------------------------------------------------------------------- the commands
@@ -291,13 +300,8 @@ def _speed(args) -> int:
     case = _case_of(args, throw=args.throw)
     result = compute_speed(case, _throw_uncertainty_of(args, case.units))
     _png(args, result)
-    if args.json:
-        _print_json(text.speed_json(result))
-    else:
-        print(text.format_speed(result))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    return _show(args, lambda: text.speed_json(result), lambda: text.format_speed(result),
+                 figure=args.png)
 
 
 def _throw_command(sub) -> None:
@@ -322,13 +326,8 @@ def _throw_command(sub) -> None:
 def _throw(args) -> int:
     result = compute_throw(_case_of(args, speed=args.speed))
     _png(args, result)
-    if args.json:
-        _print_json(text.throw_json(result))
-    else:
-        print(text.format_throw(result))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    return _show(args, lambda: text.throw_json(result), lambda: text.format_throw(result),
+                 figure=args.png)
 
 
 def _feq_command(sub) -> None:
@@ -352,11 +351,7 @@ def _feq(args) -> int:
     f_eq = compute_feq(units.to_si(speed, "speed"), units.to_si(throw, "length"),
                        units=units, typed=args.speed)
     data = text.feq_json(f_eq, speed, throw, units)
-    if args.json:
-        _print_json(data)
-    else:
-        print(text.format_feq(data, units))
-    return 0
+    return _show(args, lambda: data, lambda: text.format_feq(data, units))
 
 
 def _hill_fp_command(sub) -> None:
@@ -388,11 +383,7 @@ def _hill_fp(args) -> int:
     r = compute_hill_fp(units.to_si(v, "speed"), units.to_si(s, "length"), units=units, h=h,
                         typed=args.release_speed, typed_height=args.height)
     data = text.hill_fp_json(r, v, s, units)
-    if args.json:
-        _print_json(data)
-    else:
-        print(text.format_hill_fp(data, units))
-    return 0
+    return _show(args, lambda: data, lambda: text.format_hill_fp(data, units))
 
 
 def _rest_gap_command(sub) -> None:
@@ -428,11 +419,8 @@ def _rest_gap(args) -> int:
                                                          units.length, names=("s_p",))
     result = compute_rest_gap(case, s_1=units.to_si(s_1, "length"), a_2=a_2,
                               s_p=None if throw is None else units.to_si(throw, "length"))
-    if args.json:
-        _print_json(text.rest_gap_json(result))
-    else:
-        print(text.format_rest_gap(result))
-    return 0
+    return _show(args, lambda: text.rest_gap_json(result),
+                 lambda: text.format_rest_gap(result))
 
 
 def _table_command(sub) -> None:
@@ -616,11 +604,7 @@ def _range(args) -> int:
         with _writing("--sample-out", args.sample_out):
             write_sample(args.sample_out, result)
         result.sample_file = args.sample_out
-    if args.json:
-        _print_json(text.range_json(result))
-    else:
-        print(text.format_range(result))
-    return 0
+    return _show(args, lambda: text.range_json(result), lambda: text.format_range(result))
 
 
 def _report_command(sub) -> None:
@@ -730,17 +714,8 @@ def _fit(args) -> int:
     options = read_fit_options(units, args.fit, args.bounds, args.B_bounds)
     result = compute_fit(case, data, options)
     shown = text.fit_json(result)
-    if args.png:
-        _, write_fit_figure = _figures("--png")
-        with _writing("--png", args.png), write_atomically(args.png, "wb") as f:
-            write_fit_figure(f, result, shown)
-    if args.json:
-        _print_json(shown)
-    else:
-        print(text.format_fit(shown, units))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    _png(args, result, shown, fit=True)
+    return _show(args, lambda: shown, lambda: text.format_fit(shown, units), figure=args.png)
 
 
 def _workbooks_command(sub) -> None:
@@ -769,14 +744,9 @@ def _workbooks(args) -> int:
     directory.mkdir(parents=True, exist_ok=True)
     written = write_workbooks(directory)
     files = [str(p) for p in written] if written is not None else []
-    if args.json:
-        _print_json({"command": "workbooks", "directory": str(directory), "files": files})
-    else:
-        for name in files:
-            print(name)
-        if not files:
-            print(f"workbooks written to {directory}")
-    return 0
+    return _show(args, lambda: {"command": "workbooks", "directory": str(directory),
+                                "files": files},
+                 lambda: "\n".join(files) or f"workbooks written to {directory}")
 
 
 def _window_command(sub) -> None:
