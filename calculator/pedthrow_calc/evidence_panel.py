@@ -16,7 +16,7 @@ from tkinter import ttk
 
 import pedthrow as pt
 
-from .case import InputError
+from ._window import REPORT_TYPES, ask_path, written
 from .evidence_form import ITEM_COLUMNS, EvidenceForm
 
 __all__ = ["EvidencePanel"]
@@ -112,26 +112,15 @@ class EvidencePanel:
         self.form.set(name, self.vars[name].get())
 
     def _ask_report(self) -> None:
-        from tkinter import filedialog
-
-        path = filedialog.asksaveasfilename(
-            parent=self.root, title="Save the case report", defaultextension=".pdf",
-            filetypes=[("PDF", "*.pdf"), ("HTML, figures embedded", "*.html")],
-            initialfile="pedthrow-evidence.pdf")
+        path = ask_path(self.root, "Save the case report", "pedthrow-evidence.pdf",
+                        REPORT_TYPES)
         if path:
             self.save_report(path)
 
     def save_report(self, path) -> bool:
         """Write the case report of the fields to ``path``; the outcome under the buttons."""
-        self.status_var.set("writing the report...")
-        self.root.update_idletasks()
-        try:
-            message = self.form.save_report(path)
-        except (InputError, OSError) as exc:
-            self.status_var.set(f"not saved: {exc}")
-            return False
-        self.status_var.set(message)
-        return True
+        return written(self.status_var, lambda: self.form.save_report(path),
+                       busy="writing the report...", root=self.root)
 
     def close(self) -> None:
         self.root.destroy()

@@ -18,7 +18,8 @@ from __future__ import annotations
 import tkinter as tk
 from tkinter import ttk
 
-from .case import SPEED_UNIT_NAMES, InputError
+from ._window import REPORT_TYPES, ask_path, written
+from .case import SPEED_UNIT_NAMES
 from .form import FIELDS, CalculatorForm
 from .startup import Stopped
 
@@ -169,50 +170,27 @@ class CalculatorWindow:
         self.refresh()
 
     def _ask_figure(self) -> None:
-        from tkinter import filedialog
-
-        path = filedialog.asksaveasfilename(
-            parent=self.root, title="Save the throw-speed figure", defaultextension=".png",
-            filetypes=[("PNG image", "*.png")], initialfile="pedthrow-case.png",
-        )
+        path = ask_path(self.root, "Save the throw-speed figure", "pedthrow-case.png",
+                        [("PNG image", "*.png")])
         if path:
             self.save_figure(path)
 
     def _ask_report(self) -> None:
-        from tkinter import filedialog
-
-        path = filedialog.asksaveasfilename(
-            parent=self.root, title="Save the case report", defaultextension=".pdf",
-            filetypes=[("PDF", "*.pdf"), ("HTML, figures embedded", "*.html")],
-            initialfile="pedthrow-report.pdf",
-        )
+        path = ask_path(self.root, "Save the case report", "pedthrow-report.pdf", REPORT_TYPES)
         if path:
             self.save_report(path)
 
     def save_report(self, path) -> bool:
         """Write the case report of the current fields to ``path`` (.pdf or .html); the
         outcome is shown under the buttons (no dialog). Returns whether it was written."""
-        self.saved_var.set("writing the report...")
-        self.root.update_idletasks()
-        try:
-            message = self.form.save_report(path, paper=self.paper_var.get(),
-                                            case_reference=self.case_var.get())
-        except (InputError, OSError) as exc:
-            self.saved_var.set(f"not saved: {exc}")
-            return False
-        self.saved_var.set(message)
-        return True
+        return written(self.saved_var, lambda: self.form.save_report(
+            path, paper=self.paper_var.get(), case_reference=self.case_var.get()),
+            busy="writing the report...", root=self.root)
 
     def save_figure(self, path) -> bool:
         """Write the current case's throw-speed figure to ``path``; the outcome is shown
         beside the button (no dialog). Returns whether it was written."""
-        try:
-            message = self.form.save_figure(path)
-        except (InputError, OSError) as exc:
-            self.saved_var.set(f"not saved: {exc}")
-            return False
-        self.saved_var.set(message)
-        return True
+        return written(self.saved_var, lambda: self.form.save_figure(path))
 
     def open_evidence(self):
         """Open (or raise) the evidence panel over this window's fields; returns it."""
