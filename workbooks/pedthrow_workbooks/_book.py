@@ -399,3 +399,12 @@ def text_row(book: Book, b: Block, key: str, label: str, formula: str, first: st
     if name is not None:
         book.name(name, ws, cell)
     return cell
+
+
+def note_rows(b: Block, key: str, role: str, texts) -> None:
+    """Each of ``texts`` as a note (small grey italics) in column ``role`` of a row of its
+    own, keyed ``key0``, ``key1``, ..."""
+    for i, text in enumerate(texts):
+        b.add(f"{key}{i}")
+        b.cell(f"{key}{i}", role).value = text
+        b.cell(f"{key}{i}", role).font = NOTE

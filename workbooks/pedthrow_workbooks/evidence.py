@@ -27,6 +27,7 @@ from ._book import (
     formula_cell,
     header_row,
     input_cell,
+    note_rows,
     print_setup,
     protect,
     section,
@@ -305,15 +306,12 @@ def _results_block(book: Book, ws, top: int) -> Block:
                        + ",".join(SPEED_ARGUMENTS).format(percentile="50") + ")", "value", "end",
                        name="evidence_reason", height=45)
     ws[reasons].fill = UDF_FILL
-    for i, text in enumerate((
+    note_rows(b, "advice", "label", (
         "Compare with the Reconstruction sheet's speed from the throw alone, and its range: "
         "the other items narrow the range, or say where they disagree (conflicts).",
         "Without the add-in these cells show #NAME?; the Reconstruction sheet's built-in "
         "column needs no add-in.",
-    )):
-        b.add(f"advice{i}")
-        b.cell(f"advice{i}", "label").value = text
-        b.cell(f"advice{i}", "label").font = NOTE
+    ))
     return b
 
 

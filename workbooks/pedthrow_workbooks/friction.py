@@ -11,13 +11,13 @@ from ._book import (
     FMT_LENGTH,
     FMT_SPEED,
     NATIVE_FILL,
-    NOTE,
     UDF_FILL,
     Book,
     constant_rows,
     formula_cell,
     header_row,
     input_cell,
+    note_rows,
     print_setup,
     protect,
     section,
@@ -137,15 +137,12 @@ def _tests_block(book: Book, ws, top: int, rows) -> Block:
                      FMT_FACTOR)
         book.name(f"mean_drag_{role}", ws, b.ref("mean", role))
     b.gap()
-    for i, text in enumerate((
+    note_rows(b, "note", "speed", (
         "Eq 19: f_p = v_p0^2 / (2 g s). Eq 21 (θ = 0): the drag that reproduces s by Eqs 8-10 "
         "with μ = f_p, evaluated as v^2 / (X + sqrt(X^2 - 2 g h v^2)), X = g s + v sqrt(2 g h),",
         "which is Eq 21 as printed with the square root rationalized (no cancellation). "
         "Hill's tests: Eq 19 gave 0.80 on average, Eq 21 0.74 (the paper).",
-    )):
-        b.add(f"note{i}")
-        b.cell(f"note{i}", "speed").value = text
-        b.cell(f"note{i}", "speed").font = NOTE
+    ))
     return b
 
 

@@ -18,6 +18,7 @@ from ._book import (
     constant_rows,
     formula_cell,
     header_row,
+    note_rows,
     print_setup,
     protect,
     section,
@@ -152,10 +153,7 @@ def _table_2_block(book: Book, ws, top: int) -> Block:
                        ("table2_A_deviation_native", "A_deviation")):
         book.name(name, ws, b.span(role, first, last))
     b.gap()
-    for i, text in enumerate(_TABLE_2_NOTES):
-        b.add(f"note{i}")
-        b.cell(f"note{i}", "source").value = text
-        b.cell(f"note{i}", "source").font = NOTE
+    note_rows(b, "note", "source", _TABLE_2_NOTES)
     return b
 
 

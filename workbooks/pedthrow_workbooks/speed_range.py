@@ -38,6 +38,7 @@ from ._book import (
     formula_cell,
     header_row,
     input_cell,
+    note_rows,
     print_setup,
     protect,
     section,
@@ -302,15 +303,12 @@ def _result_rows(book: Book, b: Block, case) -> None:
         b.cell(key, "note").font = NOTE
     text_row(book, b, "status", "Built-in range: status", _status_formula(), "kind", "note",
              name="range_native_status", height=45)
-    for i, text in enumerate((
+    note_rows(b, "advice", "label", (
         "Compare the median with the vehicle speed at the case's values (Results) and the range "
         "with the rows f_p = 0.70 / 0.80; quote the range with its spreads and the number of "
         "draws.",
         'Why an add-in cell is an error: =PEDTHROW_REASON("SPEED_RANGE", the same arguments).',
-    )):
-        b.add(f"advice{i}")
-        b.cell(f"advice{i}", "label").value = text
-        b.cell(f"advice{i}", "label").font = NOTE
+    ))
 
 
 def _interval_expr(level: str, which: str) -> str:
