@@ -21,9 +21,7 @@ import dataclasses
 
 import numpy as np
 import pedthrow as pt
-from openpyxl.chart import Reference, ScatterChart, Series
-from openpyxl.chart.marker import Marker
-from openpyxl.chart.shapes import GraphicalProperties
+from openpyxl.chart import Reference, ScatterChart
 from openpyxl.utils import get_column_letter
 from openpyxl.worksheet.formula import ArrayFormula
 from openpyxl.worksheet.pagebreak import Break
@@ -55,6 +53,7 @@ from ._book import (
     widths,
 )
 from ._book import Constant as C
+from ._chart import line, points, scatter_chart
 from ._layout import Block
 from .about import write_template
 from .inputs import (
@@ -66,7 +65,6 @@ from .inputs import (
     number_ok_expr,
     validate_input,
 )
-from .reconstruction import axis_font
 from .settings import collision_constant, collision_row, unit_constants, units_row
 
 SHEET = "Fitting"
@@ -524,35 +522,17 @@ def _curve_block(book: Book, ws, top: int) -> Block:
 
 def _chart(ws, data: Block, curve: Block, units: str) -> ScatterChart:
     system = pt.units.UNIT_SYSTEMS[units]
-    chart = ScatterChart()
-    chart.title = "Test data and the fitted curves"
-    chart.style = 13
-    chart.x_axis.title = f"Impact speed v_c0 [{units}]"
-    chart.y_axis.title = f"Throw distance s_p [{system['length']}]"
-    chart.height, chart.width = 9.5, 17
+    chart = scatter_chart("Test data and the fitted curves", f"Impact speed v_c0 [{units}]",
+                          f"Throw distance s_p [{system['length']}]", 9.5, 17,
+                          line_markers=True)
     first, last = data.row("test0"), data.end - 1
-    points = Series(Reference(ws, min_col=2, min_row=first, max_row=last),
-                    Reference(ws, min_col=1, min_row=first, max_row=last), title="Test data")
-    points.marker = Marker(symbol="circle", size=6)
-    points.marker.graphicalProperties = GraphicalProperties(solidFill="C00000")
-    points.marker.graphicalProperties.line.solidFill = "C00000"
-    points.graphicalProperties.line.noFill = True
-    chart.series.append(points)
-    c_first, c_last = curve.row("point0"), curve.end - 1
+    chart.series.append(points(Reference(ws, min_col=2, min_row=first, max_row=last),
+                               Reference(ws, min_col=1, min_row=first, max_row=last),
+                               "Test data", 6))
+    rows = (curve.row("point0"), curve.end - 1)
     for col, title, colour in ((2, "Eq 13 at the fitted f_eq (built-in)", "548235"),
                                (3, "Eq 22, fitted model (add-in)", "1F4E79")):
-        line = Series(Reference(ws, min_col=col, min_row=c_first, max_row=c_last),
-                      Reference(ws, min_col=1, min_row=c_first, max_row=c_last), title=title)
-        line.marker = Marker(symbol="none")
-        line.smooth = False
-        line.graphicalProperties.line.solidFill = colour
-        line.graphicalProperties.line.width = 22000
-        chart.series.append(line)
-    chart.scatterStyle = "lineMarker"
-    chart.x_axis.delete = False
-    chart.y_axis.delete = False
-    chart.legend.position = "b"
-    axis_font(chart)
+        chart.series.append(line(ws, rows, x=1, y=col, title=title, colour=colour))
     return chart
 
 

@@ -17,11 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import pedthrow as pt
-from openpyxl.chart import Reference, ScatterChart, Series
-from openpyxl.chart.marker import Marker
-from openpyxl.chart.shapes import GraphicalProperties
-from openpyxl.chart.text import RichText
-from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties
+from openpyxl.chart import Reference, ScatterChart
 from openpyxl.worksheet.pagebreak import Break
 
 from . import evidence, native, solver, speed_range
@@ -51,6 +47,7 @@ from ._book import (
     widths,
 )
 from ._book import Constant as C
+from ._chart import line, points, scatter_chart
 from ._layout import Block
 from .about import write_template
 from .conditioning import (
@@ -757,44 +754,16 @@ def _curve_table(book: Book, ws, top: int) -> Block:
 
 
 def _curve_chart(ws, book: Book, curve: Block, case: ReconstructionCase) -> ScatterChart:
-    chart = ScatterChart()
-    chart.title = "Vehicle speed against throw distance"
-    chart.style = 13
-    chart.x_axis.title = f"Throw distance s_p [{pt.units.UNIT_SYSTEMS[case.units]['length']}]"
-    chart.y_axis.title = f"Impact speed v_c0 [{case.units}]"
-    chart.height, chart.width = 9.5, 17
-    first, last = curve.row("point0"), curve.row(f"point{CURVE_POINTS - 1}")
-    line = Series(Reference(ws, min_col=1, min_row=first, max_row=last),
-                  Reference(ws, min_col=2, min_row=first, max_row=last),
-                  title="Model, Eqs 1-10")
-    line.marker = Marker(symbol="none")
-    line.smooth = False
-    line.graphicalProperties.line.solidFill = "1F4E79"
-    line.graphicalProperties.line.width = 22000  # EMU, about 1.7 pt
-    chart.series.append(line)
+    chart = scatter_chart("Vehicle speed against throw distance",
+                          f"Throw distance s_p [{pt.units.UNIT_SYSTEMS[case.units]['length']}]",
+                          f"Impact speed v_c0 [{case.units}]", 9.5, 17, line_markers=True)
+    rows = (curve.row("point0"), curve.row(f"point{CURVE_POINTS - 1}"))
+    chart.series.append(line(ws, rows, x=2, y=1, title="Model, Eqs 1-10", colour="1F4E79"))
     speed_row = int(book.names["marker_speed"].split("$")[-1])
     throw_row = int(book.names["marker_throw"].split("$")[-1])
-    point = Series(Reference(ws, min_col=2, min_row=speed_row),
-                   Reference(ws, min_col=2, min_row=throw_row), title="This case")
-    point.marker = Marker(symbol="circle", size=9)
-    point.marker.graphicalProperties = GraphicalProperties(solidFill="C00000")
-    point.marker.graphicalProperties.line.solidFill = "C00000"
-    point.graphicalProperties.line.noFill = True
-    chart.series.append(point)
-    chart.scatterStyle = "lineMarker"
-    chart.x_axis.delete = False
-    chart.y_axis.delete = False
-    chart.legend.position = "b"
-    axis_font(chart)
+    chart.series.append(points(Reference(ws, min_col=2, min_row=speed_row),
+                               Reference(ws, min_col=2, min_row=throw_row), "This case", 9))
     return chart
-
-
-def axis_font(chart) -> None:
-    """Smaller axis labels, so the chart reads at print size."""
-    props = RichText(p=[Paragraph(pPr=ParagraphProperties(defRPr=CharacterProperties(sz=900)),
-                                  endParaRPr=CharacterProperties(sz=900))])
-    chart.x_axis.txPr = props
-    chart.y_axis.txPr = props
 
 
 ABOUT_ROWS = [

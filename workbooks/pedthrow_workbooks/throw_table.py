@@ -6,8 +6,7 @@ from __future__ import annotations
 import dataclasses
 
 import pedthrow as pt
-from openpyxl.chart import Reference, ScatterChart, Series
-from openpyxl.chart.marker import Marker
+from openpyxl.chart import ScatterChart
 from openpyxl.worksheet.pagebreak import Break
 
 from . import native
@@ -31,6 +30,7 @@ from ._book import (
     widths,
 )
 from ._book import Constant as C
+from ._chart import line, scatter_chart
 from ._layout import Block
 from .about import write_template
 from .inputs import (
@@ -275,31 +275,15 @@ def _collision_constants(c: str) -> list[C]:
 
 
 def _chart(ws, table: Block, units: str) -> ScatterChart:
-    chart = ScatterChart()
-    chart.title = "Throw distance against impact speed"
-    chart.style = 13
     length = pt.units.UNIT_SYSTEMS[units]["length"]
-    chart.x_axis.title = f"Impact speed v_c0 [{units}]"
-    chart.y_axis.title = f"Throw distance s_p [{length}]"
-    chart.height, chart.width = 11, 20
-    first, last = table.row("row0"), table.row(f"row{ROWS - 1}")
-    xs = Reference(ws, min_col=1, min_row=first, max_row=last)
+    chart = scatter_chart("Throw distance against impact speed", f"Impact speed v_c0 [{units}]",
+                          f"Throw distance s_p [{length}]", 11, 20)
+    rows = (table.row("row0"), table.row(f"row{ROWS - 1}"))
     for col, title, dash, color in ((3, "Wrap (adult), Eqs 1-10", None, "1F4E79"),
                                     (5, "Forward projection (child), Eqs 1-10", None, "C55A11"),
                                     (7, "Eq 12, Evans & Smith", "dash", "7F7F7F"),
                                     (9, "Eq 12, Happer et al.", "sysDot", "7F7F7F")):
-        series = Series(Reference(ws, min_col=col, min_row=first, max_row=last), xs,
-                        title=title)
-        series.marker = Marker(symbol="none")
-        series.smooth = False
-        series.graphicalProperties.line.solidFill = color
-        series.graphicalProperties.line.width = 22000  # EMU, about 1.7 pt
-        if dash:
-            series.graphicalProperties.line.dashStyle = dash
-        chart.series.append(series)
-    chart.x_axis.delete = False
-    chart.y_axis.delete = False
-    chart.legend.position = "b"
+        chart.series.append(line(ws, rows, x=1, y=col, title=title, colour=color, dash=dash))
     return chart
 
 
