@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from . import write_workbooks
+from ._command import print_paths
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -15,14 +16,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("directory", metavar="DIR", help="folder to write into (created)")
     args = parser.parse_args(argv)
-    try:
-        paths = write_workbooks(args.directory)
-    except OSError as exc:
-        print(f"pedthrow_workbooks: cannot write to {args.directory}: {exc}", file=sys.stderr)
-        return 2
-    for path in paths:
-        print(path)
-    return 0
+    return print_paths(lambda: write_workbooks(args.directory), OSError,
+                       f"pedthrow_workbooks: cannot write to {args.directory}")
 
 
 if __name__ == "__main__":

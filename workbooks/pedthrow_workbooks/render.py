@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from . import fitting, libreoffice, reconstruction
+from ._command import print_paths
 
 __all__ = ["render"]
 
@@ -55,14 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("directory", metavar="DIR")
     parser.add_argument("--dpi", type=int, default=110, help="PNG resolution (default 110)")
     args = parser.parse_args(argv)
-    try:
-        paths = render(args.directory, dpi=args.dpi)
-    except (OSError, RuntimeError, subprocess.SubprocessError) as exc:
-        print(f"pedthrow_workbooks.render: {exc}", file=sys.stderr)
-        return 2
-    for path in paths:
-        print(path)
-    return 0
+    return print_paths(lambda: render(args.directory, dpi=args.dpi),
+                       (OSError, RuntimeError, subprocess.SubprocessError),
+                       "pedthrow_workbooks.render")
 
 
 if __name__ == "__main__":
