@@ -19,12 +19,12 @@ import math
 import os
 import re
 import sys
-import textwrap
 from pathlib import Path
 
 import pedthrow as pt
 
 from . import startup, text
+from ._commands import json_option, subcommand
 from .analysis import (
     compute_feq,
     compute_fit,
@@ -173,10 +173,6 @@ def _model_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _json_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--json", action="store_true", help="print the result as JSON")
-
-
 def _png_option(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--png", metavar="FILE", help=f"also write {what} as PNG")
 
@@ -185,19 +181,7 @@ def _case_options(parser: argparse.ArgumentParser) -> None:
     """The options of a command that computes a case of the model: units, model, JSON."""
     _units_options(parser)
     _model_options(parser)
-    _json_option(parser)
-
-
-def _command(sub, name: str, help_: str, description: str, examples: list[str]) -> Parser:
-    """A subcommand's parser, its description wrapped and its examples as the epilog."""
-    return sub.add_parser(
-        name,
-        help=help_,
-        description=textwrap.fill(description, 88),
-        epilog="examples:\n" + "\n".join(f"  {e}" for e in examples),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        allow_abbrev=False,
-    )
+    json_option(parser)
 
 
 # One function per command: its parser, arguments and handler. A new command is one such
@@ -220,8 +204,16 @@ def _case_of(args, **positional):
                      **positional)
 
 
-def _print_json(data) -> None:
-    print(text.json_text(data))
+def _show(args, json_of, text_of, *, figure: str | None = None) -> int:
+    """Print a command's answer: ``json_of()`` as JSON with --json, else ``text_of()`` (and
+    where --png wrote the ``figure``, that it did); returns the exit status, 0."""
+    if args.json:
+        print(text.json_text(json_of()))
+    else:
+        print(text_of())
+        if figure:
+            print(f"\nfigure written to {figure}")
+    return 0
 
 
 @contextlib.contextmanager
@@ -246,13 +238,14 @@ def _figures(option: str):
     return write_case_figure, write_fit_figure
 
 
-def _png(args, result) -> None:
-    """``--png FILE``: the throw-speed figure of a speed or throw result."""
+def _png(args, *data, fit: bool = False) -> None:
+    """``--png FILE``: the throw-speed figure of a speed or throw result, or with ``fit``
+    the figure of a fit (its result and JSON), written whole or not at all."""
     if not args.png:
         return
-    write_case_figure, _ = _figures("--png")
+    write_case_figure, write_fit_figure = _figures("--png")
     with _writing("--png", args.png), write_atomically(args.png, "wb") as f:
-        write_case_figure(f, result)
+        (write_fit_figure if fit else write_case_figure)(f, *data)
 
 
 # ---------------------------------------------------------------------------- the commands
@@ -260,7 +253,7 @@ def _png(args, result) -> None:
 # COMMANDS (below), in the order `pedthrow --help` shows them.
 
 def _speed_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "speed",
         "impact speed from a throw distance, with Eq 12 indices and Searle's bounds",
@@ -278,12 +271,12 @@ def _speed_command(sub) -> None:
             "pedthrow speed 18.78 --png case.png                 with the throw-speed figure",
             "pedthrow speed 61.6 --units mph --throw-uncertainty 1   the speeds of 61.6 +- 1 ft",
         ],
+        _speed,
     )
     p.add_argument("throw", metavar="THROW", help="throw distance s_p, in the length unit")
     _throw_uncertainty_option(p)
     _case_options(p)
     _png_option(p, "the throw-speed figure")
-    p.set_defaults(handler=_speed)
 
 
 def _throw_uncertainty_option(parser: argparse.ArgumentParser) -> None:
@@ -307,17 +300,12 @@ def _speed(args) -> int:
     case = _case_of(args, throw=args.throw)
     result = compute_speed(case, _throw_uncertainty_of(args, case.units))
     _png(args, result)
-    if args.json:
-        _print_json(text.speed_json(result))
-    else:
-        print(text.format_speed(result))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    return _show(args, lambda: text.speed_json(result), lambda: text.format_speed(result),
+                 figure=args.png)
 
 
 def _throw_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "throw",
         "throw distance from an impact speed, with flight time, range, slide, x_L",
@@ -329,37 +317,32 @@ def _throw_command(sub) -> None:
             "pedthrow throw 50 --units km/h",
             "pedthrow throw 30 --units mph --collision forward --json",
         ],
+        _throw,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed v_c0, >= 0")
     _case_options(p)
     _png_option(p, "the throw-speed figure")
-    p.set_defaults(handler=_throw)
 
 def _throw(args) -> int:
     result = compute_throw(_case_of(args, speed=args.speed))
     _png(args, result)
-    if args.json:
-        _print_json(text.throw_json(result))
-    else:
-        print(text.format_throw(result))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    return _show(args, lambda: text.throw_json(result), lambda: text.format_throw(result),
+                 figure=args.png)
 
 
 def _feq_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "feq",
         "throw-distance drag index f_eq = v^2 / (2 g s_p), Eq 13",
         "The throw-distance drag index f_eq = v_c0^2 / (2 g s_p) of Eq 13.",
         ["pedthrow feq 13.89 18.78", "pedthrow feq 50 18.78 --units km/h"],
+        _feq,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, >= 0")
     p.add_argument("throw", metavar="THROW", help="throw distance, > 0")
     _units_options(p)
-    _json_option(p)
-    p.set_defaults(handler=_feq)
+    json_option(p)
 
 def _feq(args) -> int:
     units = _units_of(args)
@@ -368,15 +351,11 @@ def _feq(args) -> int:
     f_eq = compute_feq(units.to_si(speed, "speed"), units.to_si(throw, "length"),
                        units=units, typed=args.speed)
     data = text.feq_json(f_eq, speed, throw, units)
-    if args.json:
-        _print_json(data)
-    else:
-        print(text.format_feq(data, units))
-    return 0
+    return _show(args, lambda: data, lambda: text.format_feq(data, units))
 
 
 def _hill_fp_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "hill-fp",
         "pedestrian drag factor from a sliding test (Hill), Eq 21 and Eq 19",
@@ -384,6 +363,7 @@ def _hill_fp_command(sub) -> None:
         "RELEASE_SPEED (horizontally, from --height) slides SLIDE to rest: Eq 21, corrected "
         "for the ground impact, beside Hill's uncorrected Eq 19.",
         ["pedthrow hill-fp 8 4", "pedthrow hill-fp 18 13 --units mph --height 0.33"],
+        _hill_fp,
     )
     p.add_argument("release_speed", metavar="RELEASE_SPEED", help="release speed, >= 0")
     p.add_argument("slide", metavar="SLIDE", help="slide from first ground contact, > 0")
@@ -391,8 +371,7 @@ def _hill_fp_command(sub) -> None:
                    help="release height of the body, 0 to 5 m (default 0.1 m, the release "
                         "height of Hill's tests as the paper describes them)")
     _units_options(p)
-    _json_option(p)
-    p.set_defaults(handler=_hill_fp)
+    json_option(p)
 
 def _hill_fp(args) -> int:
     units = _units_of(args)
@@ -404,15 +383,11 @@ def _hill_fp(args) -> int:
     r = compute_hill_fp(units.to_si(v, "speed"), units.to_si(s, "length"), units=units, h=h,
                         typed=args.release_speed, typed_height=args.height)
     data = text.hill_fp_json(r, v, s, units)
-    if args.json:
-        _print_json(data)
-    else:
-        print(text.format_hill_fp(data, units))
-    return 0
+    return _show(args, lambda: data, lambda: text.format_hill_fp(data, units))
 
 
 def _rest_gap_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "rest-gap",
         "vehicle travel to rest and its distance to the pedestrian's rest, Eq 11",
@@ -424,6 +399,7 @@ def _rest_gap_command(sub) -> None:
             "pedthrow rest-gap 50 --units km/h --s-1 5 --a-2 0.7",
             "pedthrow rest-gap 50 --units km/h --throw 15.4 --json",
         ],
+        _rest_gap,
     )
     p.add_argument("speed", metavar="SPEED", help="vehicle impact speed, > 0")
     p.add_argument("--s-1", "--s_1", dest="s_1", default="0",
@@ -433,7 +409,6 @@ def _rest_gap_command(sub) -> None:
     p.add_argument("--throw", default=None,
                    help="measured throw distance s_p (default: the model's)")
     _case_options(p)
-    p.set_defaults(handler=_rest_gap)
 
 def _rest_gap(args) -> int:
     units = _units_of(args)
@@ -444,15 +419,12 @@ def _rest_gap(args) -> int:
                                                          units.length, names=("s_p",))
     result = compute_rest_gap(case, s_1=units.to_si(s_1, "length"), a_2=a_2,
                               s_p=None if throw is None else units.to_si(throw, "length"))
-    if args.json:
-        _print_json(text.rest_gap_json(result))
-    else:
-        print(text.format_rest_gap(result))
-    return 0
+    return _show(args, lambda: text.rest_gap_json(result),
+                 lambda: text.format_rest_gap(result))
 
 
 def _table_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "table",
         "a speed-throw table as CSV",
@@ -464,6 +436,7 @@ def _table_command(sub) -> None:
             "pedthrow table --units km/h --from 20 --to 80 --step 10",
             "pedthrow table --by throw --units mph --output throws.csv",
         ],
+        _table,
     )
     p.add_argument("--by", choices=("speed", "throw"), default="speed",
                    help="tabulate throw by speed (default) or speed by throw")
@@ -473,7 +446,6 @@ def _table_command(sub) -> None:
     p.add_argument("--output", metavar="FILE", default=None,
                    help="write to FILE instead of standard output")
     _case_options(p)
-    p.set_defaults(handler=_table)
 
 
 TABLE_ROWS = 100_000
@@ -536,7 +508,7 @@ def _table(args) -> int:
 
 
 def _range_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "range",
         "speed range for a throw (Monte Carlo over spreads of the parameters), sensitivity",
@@ -560,12 +532,12 @@ def _range_command(sub) -> None:
             "pedthrow range 18.78 --preset fig6 --samples 20000 --seed 7 --percentiles 2.5,50,97.5",
             "pedthrow range 18.78 --preset fig6 --sample-out draws.csv --json",
         ],
+        _range,
     )
     p.add_argument("throw", metavar="THROW", help="measured throw distance s_p, in the length "
                    "unit (its spread: --spread throw=SD)")
     _spread_options(p)
     _case_options(p)
-    p.set_defaults(handler=_range)
 
 
 def _spread_options(p: argparse.ArgumentParser) -> None:
@@ -632,15 +604,11 @@ def _range(args) -> int:
         with _writing("--sample-out", args.sample_out):
             write_sample(args.sample_out, result)
         result.sample_file = args.sample_out
-    if args.json:
-        _print_json(text.range_json(result))
-    else:
-        print(text.format_range(result))
-    return 0
+    return _show(args, lambda: text.range_json(result), lambda: text.format_range(result))
 
 
 def _report_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "report",
         "the case report: inputs, speed and range, comparison, sensitivity, figures (PDF/HTML)",
@@ -665,6 +633,7 @@ def _report_command(sub) -> None:
             "--paper letter -o case.pdf",
             "pedthrow report 18.78 --phi -2 --spread phi=0.5 --spread f_p=0.05 -o case.html",
         ],
+        _report,
     )
     p.add_argument("throw", metavar="THROW", help="measured throw distance s_p, in the length "
                    "unit (its spread: --spread throw=SD)")
@@ -678,7 +647,6 @@ def _report_command(sub) -> None:
     _monte_carlo_options(p)
     _units_options(p)
     _model_options(p)
-    p.set_defaults(handler=_report)
 
 def _report(args) -> int:
     from .report import check_target, compute_report, summary_line, write_report
@@ -703,7 +671,7 @@ def _report(args) -> int:
 
 
 def _fit_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "fit",
         "fit the model to staged-test data in a CSV file: Eqs 22, 23, 24 and 13",
@@ -724,6 +692,7 @@ def _fit_command(sub) -> None:
             "pedthrow fit tests.csv --bounds f_p=0.6:0.9 --B-bounds 0:inf",
             "pedthrow fit tests.csv --fit f_p,theta,h --h 1.1     ignored: h is fitted",
         ],
+        _fit,
     )
     p.add_argument("file", metavar="FILE", help="CSV with the columns speed and throw")
     p.add_argument("--fit", default=None, metavar="NAMES",
@@ -737,7 +706,6 @@ def _fit_command(sub) -> None:
                    "Table 3 seems to have)")
     _png_option(p, "the data and fitted curves")
     _case_options(p)
-    p.set_defaults(handler=_fit)
 
 def _fit(args) -> int:
     units = _units_of(args)
@@ -746,30 +714,21 @@ def _fit(args) -> int:
     options = read_fit_options(units, args.fit, args.bounds, args.B_bounds)
     result = compute_fit(case, data, options)
     shown = text.fit_json(result)
-    if args.png:
-        _, write_fit_figure = _figures("--png")
-        with _writing("--png", args.png), write_atomically(args.png, "wb") as f:
-            write_fit_figure(f, result, shown)
-    if args.json:
-        _print_json(shown)
-    else:
-        print(text.format_fit(shown, units))
-        if args.png:
-            print(f"\nfigure written to {args.png}")
-    return 0
+    _png(args, result, shown, fit=True)
+    return _show(args, lambda: shown, lambda: text.format_fit(shown, units), figure=args.png)
 
 
 def _workbooks_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "workbooks",
         "write the template workbooks (Excel) into a directory",
         "Write the template workbooks into DIRECTORY (created if missing).",
         ["pedthrow workbooks out/"],
+        _workbooks,
     )
     p.add_argument("directory", metavar="DIRECTORY", help="where to write the workbooks")
-    _json_option(p)
-    p.set_defaults(handler=_workbooks)
+    json_option(p)
 
 def _workbooks(args) -> int:
     try:
@@ -785,28 +744,23 @@ def _workbooks(args) -> int:
     directory.mkdir(parents=True, exist_ok=True)
     written = write_workbooks(directory)
     files = [str(p) for p in written] if written is not None else []
-    if args.json:
-        _print_json({"command": "workbooks", "directory": str(directory), "files": files})
-    else:
-        for name in files:
-            print(name)
-        if not files:
-            print(f"workbooks written to {directory}")
-    return 0
+    return _show(args, lambda: {"command": "workbooks", "directory": str(directory),
+                                "files": files},
+                 lambda: "\n".join(files) or f"workbooks written to {directory}")
 
 
 def _window_command(sub) -> None:
-    p = _command(
+    p = subcommand(
         sub,
         "window",
         "open the desktop window (speed from throw, updated as you type)",
         "Open the desktop calculator window: the same inputs and presets; the speed and "
         "its comparison update as you type.",
         ["pedthrow window", "pedthrow window --units km/h"],
+        _window,
     )
     p.add_argument("--units", choices=SPEED_UNIT_NAMES, default="km/h",
                    help="initial unit system (default km/h)")
-    p.set_defaults(handler=_window)
 
 def _window(args) -> int:
     from .gui import run
