@@ -38,6 +38,7 @@ from .posterior import (
     value_text,
 )
 from .report import check_output, ordinal, report_date, write_document
+from .text import percentile_tag
 
 __all__ = ["TITLE", "document", "evidence_blocks", "write_evidence_report"]
 
@@ -195,8 +196,7 @@ def evidence_blocks(r: Reconstruction) -> list:
     rows = []
     low_q, high_q = min(p.percentiles), max(p.percentiles)
     for q in d["speed"]["percentiles"]:
-        tag = ("median" if q["percentile"] == 50 else "low" if q["percentile"] == low_q
-               else "high" if q["percentile"] == high_q else "")
+        tag = percentile_tag(q["percentile"], p.percentiles)  # as the range's report tags
         rows.append([f"{ordinal(q['percentile'])} percentile" + (f" ({tag})" if tag else ""),
                      _v(q["speed"], S), "the posterior of the impact speed"])
     rows += [
