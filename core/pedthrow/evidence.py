@@ -120,7 +120,10 @@ from ._sampling import (
 from .distributions import AUTO_TRUNCATION_LIMIT, Normal, Uniform
 from .domain import (
     DOMAINS,
+    GRADE_LIMIT,
     GRADE_RULE,
+    MASS_RATIO_MAX,
+    MASS_RATIO_RULE,
     V_MAX,
     Domain,
     DomainError,
@@ -233,6 +236,7 @@ _SPEED_COORDINATES = 0.9  # share of the throw coordinates' ESS worth the invers
 _ANCHOR_GOOD = 0.8  # an anchor sample this effective needs no fitted proposal
 _STUCK_MAX = 4  # refits at one power that fail to keep the pilot effective
 _LOO_N = 3_000
+_JOINT_NODES = 100_000  # quantile nodes of the share of the prior outside the joint domain
 _SUMMARY_N = 100_000
 _CHUNK = 65_536
 _LOG_2PI = math.log(2.0 * math.pi)
@@ -390,9 +394,16 @@ class Posterior:
     priors : Mapping of str to str
         The prior of every uncertain quantity, as text.
     refused : int
-        Draws the model or its inverse refused (weight 0; see ``conflicts``).
+        Draws the model or its inverse refused, and parameter draws outside the model's
+        joint domain (m_p > m_c, f_p <= tan|phi|: no valid case), each of weight 0 (see
+        ``conflicts``).
     method : str
         The final proposal, in words.
+    outside_domain : float
+        The probability of the stated priors' product outside the model's joint domain
+        (m_p > m_c or f_p <= tan|phi|), by quadrature: what restricting the prior to the
+        domain removes, at most 0.1 % (more is refused). The final draws that fall there
+        are counted in ``refused``.
     """
 
     low: float
@@ -417,6 +428,7 @@ class Posterior:
     priors: Mapping[str, str]
     refused: int
     method: str
+    outside_domain: float = 0.0
 
     def percentile(self, p) -> float:
         """The posterior speed at percentile ``p`` (0 <= p <= 100), [m/s].
@@ -477,6 +489,21 @@ class _Coordinate:
 
     def logpdf(self, x: np.ndarray) -> np.ndarray:
         return self.add_logpdf(x, np.zeros(np.shape(x)))
+
+    def cdf(self, x) -> np.ndarray:
+        """The prior's distribution function at ``x`` (restricted to its support)."""
+        x = np.asarray(x, float)
+        if isinstance(self.dist, Uniform):
+            return np.clip((x - self.low) / (self.high - self.low), 0.0, 1.0)
+        mean, sd = self.dist.mean, self.dist.sd
+        a, b = ndtr((self.low - mean) / sd), ndtr((self.high - mean) / sd)
+        return np.clip((ndtr((x - mean) / sd) - a) / (b - a), 0.0, 1.0)
+
+    def midpoints(self, m: int) -> np.ndarray:
+        """The prior's quantiles at (i + 1/2)/m, i < m: nodes of a midpoint rule in
+        probability (an expectation over the prior as their mean, to 1/m of the integrand's
+        variation)."""
+        return self._inside(self.dist.ppf((np.arange(m) + 0.5) / m))
 
     def add_logpdf(self, x: np.ndarray, out: np.ndarray, scratch=None) -> np.ndarray:
         """``out`` plus the log density at ``x`` (-inf outside the support), in place;
@@ -645,7 +672,10 @@ class _Model:
         self.anchor = next((a for a in ("throw", "speed") if a in self.lik), None)
         self.tempered = tuple(i for i in self.lik if i != self.anchor)
         self.vehicle = any(EVIDENCE[i].vehicle for i in items)
+        # the joint rules of the model's domain (GRADE_RULE, MASS_RATIO_RULE): the prior's
+        # support, tested where a rule's parameters are uncertain (fixed values: once)
         self.grade = "f_p" in self.column or "phi" in self.column
+        self.masses = "m_c" in self.column or "m_p" in self.column
         # the speed determined by the throw: only angle, grade, height and friction matter
         self.monotone_random = any(p in self.column for p in ("theta", "phi", "h", "mu", "f_p"))
 
@@ -673,24 +703,46 @@ class _Model:
             return 0.0
         return self.vehicle_fixed[name]
 
-    def log_prior(self, X, start: int = 0) -> np.ndarray:
-        """Sum of the coordinates' log densities from column ``start`` on (the grade rule
-        included: the joint domain of f_p and phi)."""
+    def log_prior(self, X, start: int = 0, count: bool = False):
+        """Sum of the coordinates' log densities from column ``start`` on, -inf outside the
+        prior's support: each coordinate's own, and the model's joint domain (the grade
+        rule of f_p and phi, the mass rule of m_c and m_p). With ``count``, ``(lp,
+        outside)``: also the number of rows inside every coordinate's own support but
+        outside the joint domain (parameter draws that are no valid case: refused)."""
         m = X.shape[0]
         lp = np.zeros(m)
         scratch = np.empty(m), np.empty(m, bool), np.empty(m, bool)
         for j in range(start, self.dim):
             self.coords[j].add_logpdf(X[:, j], lp, scratch)
-        if self.grade:
-            p = self.params(X)
-            f_p = p["f_p"] if p["f_p"] is not None else resolve_parameters(
-                self.collision)["f_p"]
-            phi = p["phi"] if p["phi"] is not None else 0.0
-            with np.errstate(invalid="ignore"):
-                rests = np.asarray(rests_on_grade(np.asarray(f_p, float),
-                                                  np.asarray(phi, float)), bool)
-            np.copyto(lp, -np.inf, where=~np.broadcast_to(rests, lp.shape))
-        return lp
+        outside = 0
+        if self.grade or self.masses:
+            bad = np.broadcast_to(self.outside_joint(X), lp.shape)
+            if count and bad.any():
+                outside = int(np.count_nonzero(bad & np.isfinite(lp)))
+            np.copyto(lp, -np.inf, where=bad)
+        return (lp, outside) if count else lp
+
+    def outside_joint(self, X, rules: bool = False):
+        """Rows of ``X`` outside the model's joint domain: f_p <= tan|phi|
+        (:data:`~pedthrow.domain.GRADE_RULE`) or m_p > m_c
+        (:data:`~pedthrow.domain.MASS_RATIO_RULE`), fixed values and presets where a
+        parameter is not a coordinate. Only the rules with an uncertain parameter are
+        tested, except with ``rules``: then both, returned separately, ``(grade,
+        masses)``."""
+        p = self.params(X)
+        preset = resolve_parameters(self.collision)
+
+        def get(name):
+            x = p[name] if p[name] is not None else preset[name]
+            return np.asarray(x, float)
+
+        grade = masses = False
+        with np.errstate(invalid="ignore"):
+            if self.grade or rules:
+                grade = ~np.asarray(rests_on_grade(get("f_p"), get("phi")), bool)
+            if self.masses or rules:
+                masses = ~np.asarray(mass_ratio_ok(get("m_c"), get("m_p")), bool)
+        return (grade, masses) if rules else grade | masses
 
     def evaluate(self, X, slope: bool):
         """The prediction of every item (rows x items) at the draws ``X``, all inside the
@@ -1114,7 +1166,8 @@ def _draw(model: _Model, components, counts, rng, keep: bool = False, lik=None) 
                     own = (q, U)
             else:
                 first, _ = comp.draw(rng, m, out=Xc)
-            lp_eta = model.log_prior(Xc, start=1)
+            lp_eta, outside = model.log_prior(Xc, start=1, count=True)
+            refused += outside  # outside the joint domain: no valid case, weight 0
             if comp.kind != "prior":
                 if comp.tau:
                     Xc[:, 0], refused_here = model.speeds_of(first, Xc, lp_eta)
@@ -1867,7 +1920,7 @@ def reconstruct(
         coords.append(delta)
 
     model = _Model(collision, fixed, coords, items, vehicle_fixed)
-    _check_grade(model, seed)
+    outside = _check_joint(model)
     if "throw" in items and not model.monotone_random:
         q = resolve_parameters(collision, **fixed)
         if not throw_determines_speed(q["theta"], q["phi"], q["h"], q["mu"], q["f_p"]):
@@ -1878,30 +1931,68 @@ def reconstruct(
                 valid="parameters for which the throw increases with the speed")
     n_pilot = int(min(_PILOT_MAX, max(_PILOT_MIN, n // 5)))
     draws, method, _ = _sample(model, n, n_pilot, seed, key=0)
-    return _posterior(model, draws, method, n, seed, qs, n_pilot)
+    return _posterior(model, draws, method, n, seed, qs, n_pilot, outside)
 
 
-def _check_grade(model: _Model, seed: int) -> None:
-    """The joint domain f_p > tan|phi|: the joint prior is the product of the marginals
-    restricted to it, as a marginal normal is restricted to its domain -- allowed where at
-    most AUTO_TRUNCATION_LIMIT (0.1 %) of the product lies outside (estimated from 20,000
-    prior draws when f_p or phi is uncertain), refused otherwise."""
-    names = [c for c in ("f_p", "phi") if c in model.column]
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(7,)))
-    m = 20_000 if names else 1
-    X = np.zeros((m, model.dim))
-    for name in names:
-        X[:, model.column[name]] = model.coords[model.column[name]].draw(rng, m)
-    p = resolve_parameters(model.collision, **model.params(X))
-    outside = ~np.broadcast_to(np.asarray(rests_on_grade(np.asarray(p["f_p"], float),
-                                                         np.asarray(p["phi"], float))), (m,))
-    share = float(np.count_nonzero(outside)) / m
+def _check_joint(model: _Model) -> float:
+    """The model's joint domain, f_p > tan|phi| (GRADE_RULE) and m_p <= m_c
+    (MASS_RATIO_RULE): the joint prior is the product of the marginals restricted to it, as
+    a marginal normal is restricted to its domain -- allowed where at most
+    AUTO_TRUNCATION_LIMIT (0.1 %) of the product lies outside, refused otherwise, naming
+    the rule.
+
+    Returns the share of the product outside the joint domain (the probability the
+    restriction removes): for each rule P(m_p > m_c) = E[1 - F_p(m_c)] and P(f_p <=
+    tan|phi| / (1 - GRADE_MARGIN)) = E[F_f(tan|phi| / (1 - GRADE_MARGIN))], the expectation
+    over the other parameter by a midpoint rule in its probability (``_JOINT_NODES``
+    nodes: an error below 1/``_JOINT_NODES`` of the probability's range, far less for a
+    smooth one), exact where a rule's parameters are fixed; the two rules concern
+    independent parameters, so the union is 1 - (1 - a)(1 - b)."""
+    fixed = resolve_parameters(model.collision, **model.fixed)
+
+    def part(name):
+        j = model.column.get(name)
+        return None if j is None else model.coords[j]
+
+    def nodes(name):
+        c = part(name)
+        return np.array([fixed[name]]) if c is None else c.midpoints(_JOINT_NODES)
+
+    f_p, phi, m_c, m_p = (part(x) for x in ("f_p", "phi", "m_c", "m_p"))
+    if f_p is not None:  # P(f_p < tan|phi| / GRADE_LIMIT)
+        grade = float(np.mean(f_p.cdf(np.tan(np.radians(np.abs(nodes("phi")))) / GRADE_LIMIT)))
+    elif phi is not None:  # P(|phi| > atan(GRADE_LIMIT f_p))
+        edge = math.degrees(math.atan(GRADE_LIMIT * fixed["f_p"]))
+        grade = float(phi.cdf(-edge) + 1.0 - phi.cdf(edge))
+    else:
+        grade = 0.0 if rests_on_grade(float(fixed["f_p"]), float(fixed["phi"])) else 1.0
+    if m_p is not None:  # P(m_p > m_c)
+        masses = float(np.mean(1.0 - m_p.cdf(MASS_RATIO_MAX * nodes("m_c"))))
+    elif m_c is not None:  # P(m_c < m_p)
+        masses = float(m_c.cdf(fixed["m_p"] / MASS_RATIO_MAX))
+    else:
+        masses = 0.0 if mass_ratio_ok(float(fixed["m_c"]), float(fixed["m_p"])) else 1.0
+    share = 1.0 - (1.0 - grade) * (1.0 - masses)
     if share > AUTO_TRUNCATION_LIMIT:
+        if grade >= masses:
+            what, parameter, related, valid, rule = (
+                "f_p <= tan|phi| (the pedestrian never comes to rest)", "f_p", "phi",
+                GRADE_RULE, grade)
+        else:
+            what, parameter, related, valid, rule = (
+                "m_p > m_c (a pedestrian heavier than the vehicle, outside the model)",
+                "m_p", "m_c", MASS_RATIO_RULE, masses)
+        if part(parameter) is None and part(related) is None:  # no prior to restrict
+            raise DomainError(
+                f"{parameter} = {fixed[parameter]:g} and {related} = {fixed[related]:g}: "
+                f"outside the model's domain ({valid})", parameter=parameter,
+                related=(related,), value=fixed[parameter], valid=valid)
         raise DomainError(
-            f"the priors put {share:.3g} of their probability where f_p <= tan|phi| (the "
-            f"pedestrian never comes to rest), more than the {AUTO_TRUNCATION_LIMIT:g} "
-            "restricted automatically: narrow or truncate the spreads of f_p and phi",
-            parameter="f_p", related=("phi",), valid=GRADE_RULE)
+            f"the priors put {rule:.3g} of their probability where {what}, more than the "
+            f"{AUTO_TRUNCATION_LIMIT:g} restricted automatically: narrow or truncate the "
+            f"spreads of {parameter} and {related}", parameter=parameter,
+            related=(related,), value=rule, valid=valid)
+    return share
 
 
 def _speed_prior(speed_prior) -> _Coordinate:
@@ -1960,7 +2051,8 @@ def _impact_point(sd, span, items) -> _Coordinate | None:
     return _Coordinate("delta", Uniform(a, b), DELTA_DOMAIN)
 
 
-def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_pilot):
+def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_pilot,
+               outside: float = 0.0):
     lw = d.log_weight  # log_ratio + the log likelihood of model.lik
     w, e = _kish(lw)
     if e < ESS_MIN:
@@ -2060,6 +2152,7 @@ def _posterior(model: _Model, d: _Draws, method: str, n: int, seed: int, qs, n_p
         priors=MappingProxyType(priors),
         refused=d.refused,
         method=method,
+        outside_domain=outside,
     )
 
 
