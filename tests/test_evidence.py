@@ -24,8 +24,9 @@ import math
 import numpy as np
 import pedthrow as pt
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
+from pedthrow.distributions import AUTO_TRUNCATION_LIMIT
 from pedthrow.evidence import ESS_MIN, EVIDENCE, pareto_khat
 from scipy import integrate, stats
 from scipy.special import ndtr
@@ -367,6 +368,133 @@ def test_throw_alone_differs_from_speed_range_by_the_jacobian():
     median = np.interp(0.5, np.cumsum(w[order]) - 0.5 * w[order], p.speeds[order])
     assert abs(median - r.median) < 0.02  # m/s: both errors are below 0.01 m/s
     assert abs(p.median - r.median) > 0.05
+
+
+# --- the prior's support: the model's joint domain --------------------------------------------
+
+
+def _scipy_prior(given):
+    """A mass prior as scipy sees it (a fixed value: None): a normal restricted to m > 0
+    (its domain), or a uniform."""
+    if isinstance(given, pt.Uniform):
+        return stats.uniform(given.low, given.high - given.low)
+    if isinstance(given, pt.Normal):
+        return stats.truncnorm(-given.mean / given.sd, np.inf, given.mean, given.sd)
+    return None
+
+
+def _heavier_pedestrian(m_c, m_p) -> float:
+    """P(m_p > m_c) under independent priors, by scipy: the survival function of m_p
+    integrated against the density of m_c (quad, relative tolerance 1e-12)."""
+    c, p = _scipy_prior(m_c), _scipy_prior(m_p)
+    if c is None:
+        return float(p.sf(m_c))
+    if p is None:
+        return float(c.cdf(m_p))
+    lo, hi = c.ppf(1e-15), c.isf(1e-15)
+    return float(integrate.quad(lambda x: c.pdf(x) * p.sf(x), lo, hi, epsabs=0,
+                                epsrel=1e-12, points=[p.mean()], limit=400)[0])
+
+
+@st.composite
+def _mass_priors(draw):
+    """A pedestrian's mass prior N(mu, sd) (sd <= mu/4: inside m_p > 0 to 3e-5) or fixed,
+    and a vehicle's, fixed, normal or uniform, centred z spreads of the pedestrian's above
+    it: from z = 7 (no overlap worth a digit) to z = -0.5 (most of the prior m_p > m_c),
+    often near the 0.1 % that the restriction may remove."""
+    mp = draw(st.floats(20.0, 100.0))
+    sp = draw(st.floats(0.02, 0.25)) * mp
+    z = draw(st.one_of(st.floats(-0.5, 7.0), st.floats(2.0, 4.5)))  # 4.5 to 2: ~1e-3
+    kind = draw(st.sampled_from(["fixed", "normal", "uniform"]))
+    random_p = kind == "fixed" or draw(st.booleans())
+    m_p = pt.Normal(mp, sp) if random_p else mp
+    centre = mp + z * sp
+    sc = draw(st.floats(0.02, 0.25)) * centre
+    m_c = {"fixed": centre, "normal": pt.Normal(centre, sc),
+           "uniform": pt.Uniform(max(centre - 1.7 * sc, 1.0), centre + 1.7 * sc)}[kind]
+    return m_c, m_p
+
+
+_MASS_SETS = {
+    "throw": lambda v, mc, mp: dict(throw=(18.0, 0.3)),
+    "throw+ground_contact": lambda v, mc, mp: dict(throw=(18.0, 0.3),
+                                                   ground_contact=(9.0, 0.5)),
+    "throw+vehicle_rest": lambda v, mc, mp: dict(throw=(18.0, 0.3), vehicle_rest=(
+        _vehicle_rest_at(v, mc, mp), 0.6), a_2=0.7),
+}
+
+
+def _vehicle_rest_at(v, m_c, m_p) -> float:
+    mo = pt.vehicle_motion(v, a_2=0.7, s_p=0.0, m_c=m_c, m_p=m_p)
+    return float(mo.s_0 + mo.s_1 + mo.s_2)
+
+
+@pytest.mark.parametrize("name", list(_MASS_SETS))
+@given(masses=_mass_priors())
+@example(masses=(pt.Normal(1500.0, 200.0), pt.Normal(75.0, 15.0)))  # no overlap
+@example(masses=(pt.Normal(140.0, 10.0), pt.Normal(100.0, 10.0)))  # 2.3e-3: refused
+@example(masses=(pt.Uniform(70.0, 400.0), pt.Normal(60.0, 7.0)))  # 7.3e-4: restricted
+@example(masses=(90.0, pt.Normal(80.0, 15.0)))  # 25 %: refused
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_draws_outside_the_mass_rule_are_no_valid_case(name, masses):
+    """The prior's support is the model's joint domain for every evidence set: a draw with
+    m_p > m_c has weight 0 and is counted as refused; the prior is restricted to m_p <= m_c
+    where that removes at most 0.1 % of it (Posterior.outside_domain reports how much),
+    refused beyond (DomainError.value the same probability). That probability must equal
+    scipy's direct integral within 1e-5: the sampler takes it by a midpoint rule over
+    100,000 quantiles of one mass, whose error is below 1/100,000 for the monotone
+    integrand. With a throw alone the masses are drawn from their prior (the throw's own
+    error solved through the exact inverse), so the refused share of the draws is
+    binomial with that probability: within 4.5 binomial sds."""
+    m_c, m_p = masses
+    P = _heavier_pedestrian(m_c, m_p)
+    nominal = {k: (x.nominal if isinstance(x, pt.Normal | pt.Uniform) else x)
+               for k, x in (("m_c", m_c), ("m_p", m_p))}
+    v = float(pt.vehicle_speed(18.0, **nominal)) if nominal["m_p"] <= nominal["m_c"] else 15.0
+    kw = _MASS_SETS[name](v, nominal["m_c"], nominal["m_p"])
+    n = 20_000
+    try:
+        p = pt.reconstruct(**kw, m_c=m_c, m_p=m_p, n=n, seed=5)
+    except pt.DomainError as error:
+        assert error.parameter == "m_p" and error.related == ("m_c",), error
+        assert P > AUTO_TRUNCATION_LIMIT - 1e-5, (P, error)
+        assert abs(error.value - P) <= 1e-5, (error.value, P)
+        return
+    assert P <= AUTO_TRUNCATION_LIMIT + 1e-5, P
+    assert abs(p.outside_domain - P) <= 1e-5, (p.outside_domain, P)
+    draws = {k: p.draws.get(k, nominal[k]) for k in ("m_c", "m_p")}
+    heavier = np.broadcast_to(draws["m_p"] > draws["m_c"], p.weights.shape)
+    assert not p.weights[heavier].any()  # no weight where the model does not hold
+    assert np.count_nonzero(heavier) <= p.refused  # each of them counted as refused
+    if name == "throw":
+        assert "own error" in p.method  # the masses from their prior in every draw
+        sd = math.sqrt(n * P * (1 - P))
+        assert abs(p.refused - n * P) <= 4.5 * sd + 1, (p.refused, n * P)
+
+
+def test_draws_outside_the_grade_rule_follow_the_same_rule():
+    """The grade rule f_p > tan|phi| / (1 - GRADE_MARGIN): phi ~ N(28, 2) deg with f_p ~
+    N(0.8, 0.06) leaves about 3e-4 of the product outside (scipy's integral of F_f at
+    tan|phi| / (1 - GRADE_MARGIN) over phi), within the 0.1 % restricted; those draws carry
+    no weight."""
+    from pedthrow.domain import GRADE_LIMIT
+
+    f, phi = stats.truncnorm(-0.8 / 0.06, np.inf, 0.8, 0.06), stats.norm(28.0, 2.0)
+    P = integrate.quad(lambda x: phi.pdf(x) * f.cdf(np.tan(np.radians(abs(x))) / GRADE_LIMIT),
+                       0.0, 60.0, epsabs=0, epsrel=1e-12, limit=400)[0]
+    assert 1e-5 < P < 1e-3
+    p = pt.reconstruct(throw=(18.0, 0.3), f_p=pt.Normal(0.8, 0.06), phi=pt.Normal(28.0, 2.0),
+                       n=20_000, seed=1)
+    assert abs(p.outside_domain - P) <= 1e-5, (p.outside_domain, P)
+    outside = GRADE_LIMIT * p.draws["f_p"] < np.tan(np.radians(np.abs(p.draws["phi"])))
+    assert outside.any() and not p.weights[outside].any()
+    assert np.count_nonzero(outside) <= p.refused
+
+
+def test_fixed_masses_outside_the_rule_are_refused_naming_them():
+    with pytest.raises(pt.DomainError) as e:
+        pt.reconstruct(throw=(18.0, 0.3), m_c=100.0, m_p=120.0)
+    assert e.value.parameter == "m_p" and e.value.related == ("m_c",)
 
 
 def test_pareto_khat_recovers_a_known_tail():

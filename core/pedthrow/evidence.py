@@ -707,8 +707,8 @@ class _Model:
         """Sum of the coordinates' log densities from column ``start`` on, -inf outside the
         prior's support: each coordinate's own, and the model's joint domain (the grade
         rule of f_p and phi, the mass rule of m_c and m_p). With ``count``, ``(lp,
-        outside)``: also the number of rows inside every coordinate's own support but
-        outside the joint domain (parameter draws that are no valid case: refused)."""
+        outside)``: also the number of rows outside the joint domain (parameter draws that
+        are no valid case: refused)."""
         m = X.shape[0]
         lp = np.zeros(m)
         scratch = np.empty(m), np.empty(m, bool), np.empty(m, bool)
@@ -717,8 +717,8 @@ class _Model:
         outside = 0
         if self.grade or self.masses:
             bad = np.broadcast_to(self.outside_joint(X), lp.shape)
-            if count and bad.any():
-                outside = int(np.count_nonzero(bad & np.isfinite(lp)))
+            if count:
+                outside = int(np.count_nonzero(bad))
             np.copyto(lp, -np.inf, where=bad)
         return (lp, outside) if count else lp
 
