@@ -11,7 +11,9 @@ impact point), by Bayes' rule with the exact model of Eqs 1-11.
 The statistical model
 ---------------------
 Unknowns and their priors (each prior restricted to the model's domain, as in
-:func:`pedthrow.speed_range`):
+:func:`pedthrow.speed_range`, and the joint prior to the model's joint domain, f_p >
+tan|phi| and m_p <= m_c, where that removes at most 0.1 % of it; a draw outside is no valid
+case, of weight 0 and counted as refused):
 
 * v_c0 ~ ``speed_prior``: uniform on (low, high) m/s, default (1, 60), or a distribution;
 * the model parameters theta, phi, h, f_p, mu, alpha, m_c, m_p, x_L: fixed or distributions
