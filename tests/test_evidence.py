@@ -188,6 +188,25 @@ def test_rest_gap_and_speed_match_quadrature():
     _check_against(p, cdf, mean)
 
 
+def test_rest_gap_alone_matches_quadrature():
+    """Rest gap (4.0, 0.3) m alone, a_2 ~ N(0.7, 0.05): (v, a_2). With the presets the gap
+    hardly depends on the speed (braking and throw grow alike), so the posterior of v is
+    broad, 20-57 m/s; the gap's anchor solves Eq 11 for a_2 instead."""
+    yD, sD = 4.0, 0.3
+    nodes, wts = _gauss(0.7, 0.05, panels=800)  # the peak in a_2 is 0.0015 g wide at 57 m/s
+    p = pt.reconstruct(rest_gap=(yD, sD), a_2=pt.Normal(0.7, 0.05), n=200_000, seed=9)
+    assert "solved for the braking" in p.method
+    assert p.ess >= 0.2 * p.n
+
+    def like(v, a_2):
+        gap = pt.rest_separation(np.full(a_2.size, v), a_2=a_2)
+        return np.exp(-0.5 * ((yD - gap) / sD) ** 2)
+
+    cdf, mean = _posterior_by_quadrature(like, nodes, wts, p.speed_percentiles,
+                                         np.linspace(2.0, 59.0, 6))
+    _check_against(p, cdf, mean)
+
+
 def test_uniform_impact_point_matches_quadrature():
     """Throw (18.0, 0.3) and ground contact (9.0, 0.3) from an impact point known only to
     lie within (-1, 1) m: delta ~ U(-1, 1), integrated in closed form (the product of the two

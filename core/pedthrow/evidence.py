@@ -672,6 +672,8 @@ class _Model:
         self.item_index = {name: k for k, name in enumerate(items)}
         self.lik = tuple(items) if lik is None else tuple(lik)
         self.anchor = next((a for a in ("throw", "speed") if a in self.lik), None)
+        if self.anchor is None and self.lik == ("rest_gap",) and "a_2" in self.column:
+            self.anchor = "rest_gap"  # solved for the braking (:class:`_GapAnchor`)
         self.tempered = tuple(i for i in self.lik if i != self.anchor)
         self.vehicle = any(EVIDENCE[i].vehicle for i in items)
         # the joint rules of the model's domain (GRADE_RULE, MASS_RATIO_RULE): the prior's
@@ -705,7 +707,7 @@ class _Model:
             return 0.0
         return self.vehicle_fixed[name]
 
-    def log_prior(self, X, start: int = 0, count: bool = False):
+    def log_prior(self, X, start: int = 0, count: bool = False, skip: int | None = None):
         """Sum of the coordinates' log densities from column ``start`` on, -inf outside the
         prior's support: each coordinate's own, and the model's joint domain (the grade
         rule of f_p and phi, the mass rule of m_c and m_p). With ``count``, ``(lp,
@@ -715,7 +717,8 @@ class _Model:
         lp = np.zeros(m)
         scratch = np.empty(m), np.empty(m, bool), np.empty(m, bool)
         for j in range(start, self.dim):
-            self.coords[j].add_logpdf(X[:, j], lp, scratch)
+            if j != skip:
+                self.coords[j].add_logpdf(X[:, j], lp, scratch)
         outside = 0
         if self.grade or self.masses:
             bad = np.broadcast_to(self.outside_joint(X), lp.shape)
@@ -1083,6 +1086,64 @@ class _Anchor:
         return lp_eta - 0.5 * r * r - (math.log(self.sd) + 0.5 * _LOG_2PI)
 
 
+class _GapAnchor(_Anchor):
+    """A rest gap alone, solved for the braking: the speed and every other parameter from
+    their priors, the gap's own error e, and a_2 from Eq 11 solved exactly,
+    d = s_0 + s_1 + v'_c0^2 / (2 a_2 g) - s_p = gap - e, so a_2 = v'_c0^2 / (2 g (gap - e -
+    s_0 - s_1 + s_p)) (no a_2 > 0 where the bracket is not positive: no draw). d falls
+    strictly with a_2, so the solution is unique, and the density at (v, parameters, a_2)
+    is p(v) p(parameters) N(gap - d; 0, sd) |dd/da_2|, |dd/da_2| = s_2 / a_2 (a
+    sub-probability density: the draws without a solution are draws of weight 0). Speed
+    coordinates."""
+
+    def __init__(self, model: _Model):
+        super().__init__(model)
+        self.tau = False
+        self.minus_delta = False
+        self.j = model.column["a_2"]
+
+    def _pieces(self, X):
+        """s_p, s_0 + s_1 (the travel before braking) and v'_c0^2 / (2 g) at the rows X."""
+        model = self.model
+        v = X[:, 0]
+        p = model.params(X)
+        c = _forward(v, p, model.collision, derivative=False, parts=("s_p", "x_L"))
+        q = resolve_parameters(model.collision, **p)
+        with np.errstate(all="ignore"):
+            v1 = 1.0 / (q["m_p"] / q["m_c"] + 1.0) * v  # v'_c0, Eq 3
+            before = v * (c["x_L"] / (v1 / 2.0)) + model.value(X, "s_1")  # s_0 + s_1
+            kinetic = v1 * v1 / (2.0 * q["g"])  # s_2 a_2
+        return c["s_p"], before, kinetic
+
+    def draw(self, rng, m, out=None):
+        X = np.empty((m, self.model.dim), order="F") if out is None else out
+        for j, c in enumerate(self.model.coords):
+            if j != self.j:
+                X[:, j] = c.draw(rng, m)
+        target = self.y - self.sd * rng.standard_normal(m)
+        s_p, before, kinetic = self._pieces(X)
+        with np.errstate(all="ignore"):
+            braking = target - before + s_p  # s_2 = kinetic / a_2
+            X[:, self.j] = np.where(braking > 0, kinetic / braking, np.nan)
+        return X[:, 0].copy(), X
+
+    def log_density(self, first, X, lp_eta):
+        model = self.model
+        lq = model.log_prior(X, skip=self.j)  # the speed and the others: from their priors
+        s_p, before, kinetic = self._pieces(X)
+        a_2 = X[:, self.j]
+        with np.errstate(all="ignore"):
+            s_2 = kinetic / a_2
+            r = (self.y - (before + s_2 - s_p)) / self.sd
+            lq += -0.5 * r * r - (math.log(self.sd) + 0.5 * _LOG_2PI) + np.log(s_2 / a_2)
+        lq[~np.isfinite(lq)] = -np.inf
+        return lq
+
+
+def _anchor(model: _Model) -> _Anchor:
+    return _GapAnchor(model) if model.anchor == "rest_gap" else _Anchor(model)
+
+
 class _Prior:
     """Every coordinate from its prior."""
 
@@ -1407,7 +1468,7 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
     def rng(stage):
         return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(key, stage)))
 
-    first = _Anchor(model) if model.anchor is not None else _Prior(model)
+    first = _anchor(model) if model.anchor is not None else _Prior(model)
     d = _draw(model, [first], [n_pilot], rng(0))
     anchor = (model.anchor,) if model.anchor else ()
     base_anchor = d.log_ratio + model.loglik(d.pred, anchor)
@@ -1475,7 +1536,7 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
             raise _no_support(model)
         with np.errstate(invalid="ignore"):
             lq_pilot = model.log_prior(d.X) - d.log_ratio
-        candidates = [_Anchor(model)] if model.anchor else []
+        candidates = [_anchor(model)] if model.anchor else []
         shapes = {tau: _Shape(*_moments(model, d, lw, tau))
                   for tau in ((True, False) if model.anchor == "throw" else (False,))}
         for shape in shapes.values():
@@ -1494,7 +1555,9 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
     final = _draw(model, components, counts, rng(_MAX_STAGES + 1), lik=model.lik)
     if isinstance(best, _Anchor):
         name = (f"the {model.anchor}'s own error drawn"
-                + (" and solved with the exact inverse" if best.tau else ""))
+                + (" and solved with the exact inverse" if best.tau else "")
+                + (" and Eq 11 solved for the braking a_2"
+                   if isinstance(best, _GapAnchor) else ""))
     else:
         name = (f"a multivariate t (df {T_DF}) fitted in {stages} stages, in "
                 + ("throw coordinates" if best.tau else "speed coordinates")
