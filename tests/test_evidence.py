@@ -238,6 +238,12 @@ _SBC_SETS = {
     "throw+vehicle_rest": dict(items={"throw": 0.3, "vehicle_rest": 0.5}, delta=0.8,
                                a_2=True),
     "rest_gap+speed": dict(items={"rest_gap": 0.3, "speed": 1.0}, delta=0.0, a_2=True),
+    # a rest gap alone leaves the speed trading off against f_p, theta and a_2: for about
+    # one truth in five of the Fig 6 prior the weights are refused (ESS < 1000 or Pareto k
+    # > 0.7 at n = 100,000), an honest answer; the refusal depends on the evidence alone, and
+    # given the evidence the truth is a posterior draw, so the answered cases must still be
+    # calibrated
+    "rest_gap": dict(items={"rest_gap": 0.3}, delta=0.0, a_2=True, refusals=0.3),
 }
 
 
@@ -279,7 +285,7 @@ def _sbc(name, replicates, seed, n=4000):
         ranks.append(float(p.weights[p.speeds <= v].sum()))
     u = np.array(ranks)
     # a refusal is an answer (never a wrong number) but must stay rare here
-    assert refused <= 0.05 * replicates, refused
+    assert refused <= spec.get("refusals", 0.05) * replicates, refused
     for level in (0.5, 0.9):
         inside = np.mean(np.abs(u - 0.5) <= level / 2)
         tolerance = 3.3 * math.sqrt(level * (1 - level) / u.size)
@@ -297,9 +303,9 @@ def test_sbc_throw_alone():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["throw+ground_contact", "throw+vehicle_rest",
-                                  "rest_gap+speed"])
+                                  "rest_gap+speed", "rest_gap"])
 def test_sbc_several_items(name):
-    _sbc(name, 100, seed=2, n=10_000)
+    _sbc(name, 100, seed=2, n=100_000 if name == "rest_gap" else 10_000)
 
 
 # --- the result ------------------------------------------------------------------------------

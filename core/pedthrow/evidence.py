@@ -54,7 +54,10 @@ model of Brach & Han [1]_.
    model's products and powers of it become sums.
 2. **Anchor.** The first stage draws the parameters and delta from their priors and the throw's
    own error e, solving tau = throw - delta - e (or v_c0 = speed - e): the posterior under the
-   anchor item alone, sampled almost exactly (for a throw alone, the final proposal).
+   anchor item alone, sampled almost exactly (for a throw alone, the final proposal). A rest
+   gap alone with an uncertain braking is solved for a_2 instead (Eq 11 in closed form, d
+   falling strictly with a_2; :class:`_GapAnchor`), the speed and the other parameters from
+   their priors or, among the final candidates, from t's fitted to the pilot.
 3. **Tempering.** The remaining items enter with a power beta of their likelihood, raised from
    0 to 1 in as few steps as keep a fifth of the pilot sample effective; at each step a
    multivariate t (5 degrees of freedom) is fitted to the weighted sample (mean and
@@ -1096,11 +1099,16 @@ class _GapAnchor(_Anchor):
     sub-probability density: the draws without a solution are draws of weight 0). Speed
     coordinates."""
 
-    def __init__(self, model: _Model):
+    def __init__(self, model: _Model, t: _StudentT | None = None):
         super().__init__(model)
         self.tau = False
         self.minus_delta = False
         self.j = model.column["a_2"]
+        # optionally the speed and the other parameters from a t fitted to a pilot (over
+        # every coordinate but a_2) instead of their priors
+        self.t = t
+        self.others = np.arange(model.dim) != self.j
+        self.widen = None if t is None else t.widen
 
     def _pieces(self, X):
         """s_p, s_0 + s_1 (the travel before braking) and v'_c0^2 / (2 g) at the rows X."""
@@ -1117,9 +1125,15 @@ class _GapAnchor(_Anchor):
 
     def draw(self, rng, m, out=None):
         X = np.empty((m, self.model.dim), order="F") if out is None else out
-        for j, c in enumerate(self.model.coords):
-            if j != self.j:
-                X[:, j] = c.draw(rng, m)
+        if self.t is None:
+            for j, c in enumerate(self.model.coords):
+                if j != self.j:
+                    X[:, j] = c.draw(rng, m)
+        else:
+            U, _ = self.t.draw(rng, m)
+            with np.errstate(over="ignore"):
+                for row, j in enumerate(np.flatnonzero(self.others)):
+                    X[:, j] = np.exp(U[row]) if self.t.logs[row] else U[row]
         target = self.y - self.sd * rng.standard_normal(m)
         s_p, before, kinetic = self._pieces(X)
         with np.errstate(all="ignore"):
@@ -1129,7 +1143,15 @@ class _GapAnchor(_Anchor):
 
     def log_density(self, first, X, lp_eta):
         model = self.model
-        lq = model.log_prior(X, skip=self.j)  # the speed and the others: from their priors
+        if self.t is None:
+            lq = model.log_prior(X, skip=self.j)  # the speed and the others: their priors
+        else:
+            rest = X[:, self.others]
+            U = _to_u(rest, rest[:, 0], self.t.logs)
+            bad = ~np.isfinite(U).all(axis=0)
+            U[:, bad] = 0.0
+            lq = self.t.logpdf(U) + _log_jacobian(U, self.t.logs)
+            lq[bad] = -np.inf
         s_p, before, kinetic = self._pieces(X)
         a_2 = X[:, self.j]
         with np.errstate(all="ignore"):
@@ -1517,7 +1539,8 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
             f"the sampler could not adapt to the posterior of this evidence "
             f"({', '.join(model.lik)}): it is not of one piece a fitted proposal covers (the "
             "items may contradict each other or the priors, or leave the speed trading off "
-            "against the parameters along a curved ridge, as a rest gap alone does); add "
+            "against the parameters along a curved ridge, as a rest gap with a fixed braking "
+            "does); add "
             "evidence that fixes the speed (a throw, a speed) or narrow the priors",
             parameter="evidence", related=model.lik, valid="evidence the sampler can cover")
     cover = None
@@ -1541,6 +1564,12 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
                   for tau in ((True, False) if model.anchor == "throw" else (False,))}
         for shape in shapes.values():
             candidates += [_StudentT(shape, widen) for widen in _WIDENINGS]
+        if model.anchor == "rest_gap":  # the gap solved for a_2, the others from t's
+            mean, cov, logs, _ = _moments(model, d, lw, False)
+            keep_ = np.arange(model.dim) != model.column["a_2"]
+            reduced = _Shape(mean[keep_], cov[np.ix_(keep_, keep_)], logs[keep_], False)
+            candidates += [_GapAnchor(model, _StudentT(reduced, widen))
+                           for widen in _WIDENINGS]
         best, best_ess = _choose(model, d, lw, lq_pilot, candidates)
         # the broad t of the chosen one's moments: of one shape with it, so that one
         # distance gives the density of both at every draw
@@ -1557,7 +1586,10 @@ def _sample(model: _Model, n: int, n_pilot: int, seed: int, key: int):
         name = (f"the {model.anchor}'s own error drawn"
                 + (" and solved with the exact inverse" if best.tau else "")
                 + (" and Eq 11 solved for the braking a_2"
-                   if isinstance(best, _GapAnchor) else ""))
+                   if isinstance(best, _GapAnchor) else "")
+                + (f", the other coordinates from a multivariate t (df {T_DF}) fitted in "
+                   f"{stages} stages, its covariance widened {best.widen:g} times"
+                   if isinstance(best, _GapAnchor) and best.t is not None else ""))
     else:
         name = (f"a multivariate t (df {T_DF}) fitted in {stages} stages, in "
                 + ("throw coordinates" if best.tau else "speed coordinates")
