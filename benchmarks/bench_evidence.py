@@ -47,6 +47,8 @@ SHARP = {  # the ESS goal: every item at sd 0.05 m (the speed 0.5 m/s); the valu
                                **pt.FIG6_SPREADS),
     "rest gap + speed (0.5 m/s)": dict(rest_gap=(0.98, 0.05), speed=(16.0, 0.5),
                                        a_2=pt.Normal(0.7, 0.05), **pt.FIG6_SPREADS),
+    "rest gap alone": dict(rest_gap=(0.98, 0.05), a_2=pt.Normal(0.7, 0.05),
+                           **pt.FIG6_SPREADS),
 }
 
 
