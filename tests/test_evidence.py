@@ -188,14 +188,19 @@ def test_rest_gap_and_speed_match_quadrature():
     _check_against(p, cdf, mean)
 
 
-def test_rest_gap_alone_matches_quadrature():
-    """Rest gap (4.0, 0.3) m alone, a_2 ~ N(0.7, 0.05): (v, a_2). With the presets the gap
+@pytest.mark.parametrize("sD, final", [
+    (0.3, "Eq 11 solved for the braking a_2, the other coordinates from a multivariate t"),
+    (1.0, "importance sampling from a multivariate t (df 5) fitted in")])
+def test_rest_gap_alone_matches_quadrature(sD, final):
+    """Rest gap (4.0, sD) m alone, a_2 ~ N(0.7, 0.05): (v, a_2). With the presets the gap
     hardly depends on the speed (braking and throw grow alike), so the posterior of v is
-    broad, 20-57 m/s; the gap's anchor solves Eq 11 for a_2 instead."""
-    yD, sD = 4.0, 0.3
+    broad, 20-57 m/s; the gap's anchor solves Eq 11 for a_2 instead (the first stage), and
+    the final proposal is that anchor with the other coordinates from a fitted t (sD =
+    0.3) or a t fitted to its pilot (sD = 1.0)."""
+    yD = 4.0
     nodes, wts = _gauss(0.7, 0.05, panels=800)  # the peak in a_2 is 0.0015 g wide at 57 m/s
     p = pt.reconstruct(rest_gap=(yD, sD), a_2=pt.Normal(0.7, 0.05), n=200_000, seed=9)
-    assert "solved for the braking" in p.method
+    assert final in p.method
     assert p.ess >= 0.2 * p.n
 
     def like(v, a_2):

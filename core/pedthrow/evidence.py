@@ -1097,7 +1097,9 @@ class _GapAnchor(_Anchor):
     strictly with a_2, so the solution is unique, and the density at (v, parameters, a_2)
     is p(v) p(parameters) N(gap - d; 0, sd) |dd/da_2|, |dd/da_2| = s_2 / a_2 (a
     sub-probability density: the draws without a solution are draws of weight 0). Speed
-    coordinates."""
+    coordinates. With ``t``, the speed and the other parameters come from that
+    multivariate t (over every coordinate but a_2) instead of their priors, p(v)
+    p(parameters) replaced by its density."""
 
     def __init__(self, model: _Model, t: _StudentT | None = None):
         super().__init__(model)
@@ -1138,7 +1140,9 @@ class _GapAnchor(_Anchor):
         s_p, before, kinetic = self._pieces(X)
         with np.errstate(all="ignore"):
             braking = target - before + s_p  # s_2 = kinetic / a_2
-            X[:, self.j] = np.where(braking > 0, kinetic / braking, np.nan)
+            # no a_2 > 0 solves it: a_2 = 0, outside its domain (weight 0; a number, as
+            # the speed of a refused draw is, so that the sample holds no NaN)
+            X[:, self.j] = np.where(braking > 0, kinetic / braking, 0.0)
         return X[:, 0].copy(), X
 
     def log_density(self, first, X, lp_eta):
