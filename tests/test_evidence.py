@@ -465,6 +465,7 @@ def _vehicle_rest_at(v, m_c, m_p) -> float:
 @example(masses=(pt.Normal(140.0, 10.0), pt.Normal(100.0, 10.0)))  # 2.3e-3: refused
 @example(masses=(pt.Uniform(70.0, 400.0), pt.Normal(60.0, 7.0)))  # 7.3e-4: restricted
 @example(masses=(90.0, pt.Normal(80.0, 15.0)))  # 25 %: refused
+@example(masses=(17.5, pt.Normal(20.0, 5.0)))  # 69 %, the nominal pedestrian the heavier
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_draws_outside_the_mass_rule_are_no_valid_case(name, masses):
     """The prior's support is the model's joint domain for every evidence set: a draw with
@@ -480,8 +481,9 @@ def test_draws_outside_the_mass_rule_are_no_valid_case(name, masses):
     P = _heavier_pedestrian(m_c, m_p)
     nominal = {k: (x.nominal if isinstance(x, pt.Normal | pt.Uniform) else x)
                for k, x in (("m_c", m_c), ("m_p", m_p))}
-    v = float(pt.vehicle_speed(18.0, **nominal)) if nominal["m_p"] <= nominal["m_c"] else 15.0
-    kw = _MASS_SETS[name](v, nominal["m_c"], nominal["m_p"])
+    # the evidence: the model's at nominal masses inside the rule (m_p at most m_c)
+    mc, mp = nominal["m_c"], min(nominal["m_p"], nominal["m_c"])
+    kw = _MASS_SETS[name](float(pt.vehicle_speed(18.0, m_c=mc, m_p=mp)), mc, mp)
     n = 20_000
     try:
         p = pt.reconstruct(**kw, m_c=m_c, m_p=m_p, n=n, seed=5)
