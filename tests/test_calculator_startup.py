@@ -161,12 +161,37 @@ def test_a_value_set_aside_at_import_is_still_refused(monkeypatch):
 SIGNALS = [s for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", None)) if s]
 
 
+def stop_signals_at_default() -> None:
+    """A child's ``preexec_fn``: SIGINT, SIGTERM and SIGHUP at their defaults. Whoever
+    started the tests may ignore one (a shell without job control starts a background
+    command with SIGINT ignored), a child inherits that, and the calculator rightly keeps a
+    signal ignored (test_a_signal_ignored_by_whoever_started_it_stays_ignored): a test that
+    stops a child by a signal starts it with the signal caught as a user's terminal would."""
+    for signum in SIGNALS:
+        signal.signal(signum, signal.SIG_DFL)
+
+
+@pytest.fixture
+def stop_signals_not_ignored():
+    """This process with SIGINT, SIGTERM and SIGHUP not ignored while the test runs (Python's
+    own defaults where they were ignored: see :func:`stop_signals_at_default`)."""
+    previous = {signum: signal.getsignal(signum) for signum in SIGNALS}
+    for signum, handler in previous.items():
+        if handler == signal.SIG_IGN:
+            signal.signal(signum, signal.default_int_handler if signum == signal.SIGINT
+                          else signal.SIG_DFL)
+    yield
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
+
+
 @pytest.mark.parametrize("signum", SIGNALS, ids=[s.name for s in SIGNALS])
 @settings(max_examples=10, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(at=st.integers(0, 40), existing=st.booleans())
-def test_a_signal_while_writing_removes_the_temporary_file(tmp_path, capsys, signum, at,
-                                                           existing):
+def test_a_signal_while_writing_removes_the_temporary_file(tmp_path, capsys,
+                                                           stop_signals_not_ignored, signum,
+                                                           at, existing):
     target = tmp_path / f"out-{at}-{existing}.csv"
     if existing:
         target.write_text("the previous file\n")
@@ -255,7 +280,7 @@ def test_a_real_signal_at_a_random_moment_of_writing(tmp_path, signum):
         target = tmp_path / f"out{run}.txt"
         process = subprocess.Popen([sys.executable, "-c", SLOW_WRITER, str(target)],
                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                   env=_env())
+                                   env=_env(), preexec_fn=stop_signals_at_default)
         sent = _kill_when_guarded(process, signum, rng.uniform(0.0, 0.5))
         out, err = process.communicate(timeout=120)
         assert not [p.name for p in tmp_path.iterdir() if p.name.endswith(".part")]
@@ -287,7 +312,8 @@ def test_a_command_stopped_at_a_random_moment_leaves_one_line_and_no_litter(tmp_
             p.unlink()
         process = subprocess.Popen([sys.executable, "-m", "pedthrow_calc", *args],
                                    cwd=tmp_path, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True, env=_env())
+                                   stderr=subprocess.PIPE, text=True, env=_env(),
+                                   preexec_fn=stop_signals_at_default)
         sent = _kill_when_guarded(process, signum, rng.uniform(0.0, 2.5))
         out, err = process.communicate(timeout=300)
         left = sorted(p.name for p in tmp_path.iterdir())

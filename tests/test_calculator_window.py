@@ -18,6 +18,7 @@ import sys
 import time
 
 import pytest
+from test_calculator_startup import stop_signals_at_default
 
 EXPECTED_TITLE = "pedthrow: 55.6 km/h from 18.78 m"  # README worked example, km/h window
 EMPTY_TITLE = "pedthrow: impact speed from throw distance"
@@ -255,9 +256,10 @@ def test_a_signal_ends_the_window_with_one_line(xvfb_display, signame):
     env = {**os.environ, "DISPLAY": xvfb_display}
     for _ in range(4):
         proc = subprocess.Popen([sys.executable, "-m", "pedthrow_calc", "window"], env=env,
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                preexec_fn=stop_signals_at_default)
         try:
-            deadline = time.monotonic() + 30
+            deadline = time.monotonic() + 120  # a loaded machine; the window is up in ~1 s
             window = ""
             while time.monotonic() < deadline and proc.poll() is None and not window:
                 window = _xdotool(xvfb_display, "search", "--onlyvisible", "--name",
@@ -269,7 +271,7 @@ def test_a_signal_ends_the_window_with_one_line(xvfb_display, signame):
             _xdotool(xvfb_display, "type", "--delay", "20", "18.7")
             time.sleep(rng.uniform(0.1, 0.45))
             proc.send_signal(signum)
-            returncode = proc.wait(20)
+            returncode = proc.wait(60)  # ~0.1-0.6 s after the signal; 60 s: a loaded machine
         finally:
             if proc.poll() is None:
                 proc.kill()

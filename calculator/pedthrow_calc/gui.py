@@ -20,7 +20,7 @@ from tkinter import ttk
 
 from .case import SPEED_UNIT_NAMES, InputError
 from .form import FIELDS, CalculatorForm
-from .startup import Stopped
+from .startup import deferred, pending_signal
 
 __all__ = ["CalculatorWindow", "run"]
 
@@ -28,6 +28,8 @@ _BAD = "#f6c6c6"
 _ERROR_FG = "#a00000"
 REDRAW_DELAY_MS = 120
 """The pictures are redrawn this long after the last edit (the numbers at once)."""
+SIGNAL_LOOK_MS = 100
+"""How often the event loop looks for a signal that stops the window (:func:`run`)."""
 
 
 class CalculatorWindow:
@@ -329,29 +331,31 @@ def _preload_range() -> None:
 
 
 def run(units: str = "km/h") -> int:
-    """Open the window and wait until it is closed; returns the exit status."""
-    try:
-        root = tk.Tk()
-    except tk.TclError as exc:
-        import sys
+    """Open the window and wait until it is closed; returns the exit status.
 
-        sys.stderr.write(f"pedthrow window: error: cannot open the window ({exc})\n")
-        return 2
-    CalculatorWindow(root, units=units)
-    stopped = []
-    default = root.report_callback_exception
+    SIGINT, SIGTERM and SIGHUP end the window, one line and 128 + the signal's number
+    (:mod:`pedthrow_calc.startup`), at the event loop's next look for them (every
+    :data:`SIGNAL_LOOK_MS`), not inside whatever Python code runs when the signal arrives:
+    raised there, the stop could land in code whose exceptions Python or a library ignores
+    (a weak reference's callback, an ``__del__``, both frequent while matplotlib draws), and
+    the window would carry on, deaf to any later signal. A report being saved is finished
+    first (it is written whole either way)."""
+    with deferred():  # a signal waits for look() below; leaving the block raises it
+        try:
+            root = tk.Tk()
+        except tk.TclError as exc:
+            import sys
 
-    def report_callback_exception(kind, value, tb):
-        # Ctrl-C or SIGTERM while a callback runs (pedthrow_calc.startup.Stopped): tkinter
-        # would print it as a callback's traceback and carry on; end the window instead
-        if isinstance(value, Stopped):
-            stopped.append(value)
-            root.quit()
-            return
-        default(kind, value, tb)
+            sys.stderr.write(f"pedthrow window: error: cannot open the window ({exc})\n")
+            return 2
+        CalculatorWindow(root, units=units)
 
-    root.report_callback_exception = report_callback_exception
-    root.mainloop()
-    if stopped:
-        raise stopped[0]
+        def look() -> None:
+            if pending_signal() is None:
+                root.after(SIGNAL_LOOK_MS, look)
+            else:
+                root.quit()
+
+        look()
+        root.mainloop()
     return 0

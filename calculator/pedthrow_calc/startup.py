@@ -46,6 +46,7 @@ __all__ = [
     "check_environment",
     "deferred",
     "guarded",
+    "pending_signal",
     "read_epoch",
     "report_date",
     "set_aside_environment",
@@ -204,7 +205,9 @@ def _handler(signum, frame):  # noqa: ARG001 - the signal module's signature
 @contextlib.contextmanager
 def deferred():
     """A signal that arrives inside the block stops the command when the block is done:
-    around creating a temporary file and recording its name, and around removing it."""
+    around creating a temporary file and recording its name, and around removing it; and
+    around the window's event loop, which looks for the signal (:func:`pending_signal`) at
+    moments of its own choosing (:func:`pedthrow_calc.gui.run`)."""
     _state["depth"] += 1
     try:
         yield
@@ -215,6 +218,12 @@ def deferred():
             _state["pending"] = None
             _state["stopping"] = True
             raise Stopped(signum)
+
+
+def pending_signal() -> int | None:
+    """The number of the signal a :func:`deferred` block holds back; None when none has
+    arrived."""
+    return _state["pending"]
 
 
 def _install() -> dict | None:
