@@ -9,9 +9,11 @@ The text tables are checked against the paper-derived figures of the README's wo
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import types
@@ -422,12 +424,29 @@ def test_workbooks_real_generator(capsys, tmp_path):
         assert Path(name).read_bytes()[:2] == b"PK"  # an .xlsx is a zip
 
 
+# argparse's help option as the calculator's parsers read it, and its near misses
+HELP_LIKE = ["-h", "-hh", "--help", "--he", "--hel", "--help=", "-h5", "-H", "- h", "-h "]
 _NUMBERISH = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.integers(-10**6, 10**6).map(str),
     st.text(max_size=8),
-    st.sampled_from(["", " ", "1e999", "-0", "nan", "1,5", "0x10", "--", "-h5"]),
+    st.sampled_from(["", " ", "1e999", "-0", "nan", "1,5", "0x10", "--", *HELP_LIKE]),
 )
+
+
+def reads_as_help(token: str) -> bool:
+    """Whether argparse reads ``token`` as the help option of the calculator's parsers:
+    ``--help``, or ``-h`` alone or grouped with itself (``-hh``: it is the only one-letter
+    flag). Not an abbreviation such as ``--he``: the parsers are built with
+    ``allow_abbrev=False``, so that is an unknown option, refused (exit 2)."""
+    return token == "--help" or re.fullmatch(r"-h+", token) is not None
+
+
+def command_help(command: str) -> str:
+    """``pedthrow COMMAND --help``'s text, from the parser itself."""
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return sub.choices[command].format_help()
 
 
 @settings(max_examples=300, deadline=None,
@@ -453,7 +472,11 @@ def test_any_input_answers_or_exits_2_with_one_line(capsys, command, value, opti
     except SystemExit as exit_:
         status = exit_.code
     out, err = capsys.readouterr()
-    if status == 0:
+    if reads_as_help(value):
+        # the first argument after the command: argparse reads the help option before any
+        # other (a help token in an option's place is that option's missing value: exit 2)
+        assert (status, out, err) == (0, command_help(command), "")
+    elif status == 0:
         data = json.loads(out)
         given = {option[2:].replace("-", "_"): text for option, text in options}  # last wins
         given = {name: text for name, text in given.items() if text.strip()}  # blank: preset

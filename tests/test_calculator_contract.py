@@ -12,6 +12,7 @@ parameter; fits of tiny throws; the sensitivity at the minimum throw.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -50,8 +51,10 @@ def run(args, capsys):
     return status, out, err
 
 
-def _arguments_of(command: str) -> set[str]:
-    """The names a one-line error of ``command`` may blame: its options and positionals."""
+@functools.cache
+def _arguments_of(command: str) -> frozenset[str]:
+    """The names a one-line error of ``command`` may blame: its options and positionals
+    (read once a command from a parser of its own)."""
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     names = set()
@@ -59,7 +62,7 @@ def _arguments_of(command: str) -> set[str]:
         names.update(action.option_strings)
         if not action.option_strings:
             names.add(action.metavar or action.dest)
-    return names
+    return frozenset(names)
 
 
 def blamed(err: str) -> str:

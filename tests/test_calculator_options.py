@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import io
 import re
 
@@ -97,8 +98,10 @@ def _unbounded(message: str, args) -> list[str]:
     return [n for n in numbers if len(n.replace(",", "").replace(".", "").lstrip("0")) > 19]
 
 
-def _arguments_of(command: str) -> set[str]:
-    """The options and positionals of ``command``: what a refusal may name."""
+@functools.cache
+def _arguments_of(command: str) -> frozenset[str]:
+    """The options and positionals of ``command``: what a refusal may name (read once a
+    command from a parser of its own)."""
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     names = set()
@@ -106,7 +109,7 @@ def _arguments_of(command: str) -> set[str]:
         names.update(action.option_strings)
         if not action.option_strings:
             names.add(action.metavar or action.dest)
-    return names
+    return frozenset(names)
 
 
 def check(args, option: str, expected: str):

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
+import functools
 import io
 import math
 import os
@@ -852,6 +853,15 @@ def build_parser() -> Parser:
     return parser
 
 
+@functools.cache
+def _parser() -> Parser:
+    """:func:`build_parser`'s parser, built once a process. A parse keeps nothing in the
+    parser (each makes a namespace of its own, and the list defaults of ``--spread`` and
+    ``--bounds`` are copied before they are appended to), and building it (every command's
+    arguments, argparse's translated texts) costs more than most commands take."""
+    return build_parser()
+
+
 def _spread_presets():
     # The names only (pedthrow.SPREAD_PRESETS imports scipy): kept in step by a test.
     return ("fig6",)
@@ -925,7 +935,7 @@ def execute(argv: list[str]) -> int:
 
         print(worked_example())
         return 0
-    parser = build_parser()
+    parser = _parser()
     args = parser.parse_args(argv)
     if args.command is None:
         parser.error(f"a COMMAND is required: {_command_names(parser)}")
