@@ -25,6 +25,7 @@ x_L of the bilinear model <= x2 likewise (x1 + slope (v2 - v1) rounds to x2 or n
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -42,6 +43,7 @@ magnitudes = st.builds(math.ldexp, st.floats(1.0, 2.0, exclude_max=True),
                        st.integers(-1074, 1023))
 
 
+@functools.cache  # one strategy a range: hypothesis analyses each new one it is given
 def number(lo: float, hi: float):
     """An argument: an ordinary value in [lo, hi], or anything from the float range."""
     return st.one_of(
@@ -114,6 +116,7 @@ ELEMENTWISE = {
 }
 
 
+@functools.cache
 def _cases(name):
     _, ranges, _ = ELEMENTWISE[name]
     return st.fixed_dictionaries({a: number(*r) for a, r in ranges.items()})
