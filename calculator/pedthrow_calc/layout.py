@@ -125,6 +125,29 @@ def _math(text: str, size: float):
     return draw
 
 
+_EQUATION_RC = ("font.", "mathtext.", "text.", "svg.", "path.", "figure.", "savefig.")
+"""The matplotlib settings an equation's SVG depends on (the key of its cache)."""
+
+
+def _equation_svg(math_text: str) -> bytes:
+    """One equation at 9 pt as SVG, its glyphs as outlines. Drawn once a process for each
+    text and settings: every report carries the same equations page (rendering it took half
+    of a report's time)."""
+    import matplotlib
+
+    rc = matplotlib.rcParams
+    return _drawn_equation(math_text, repr(sorted(
+        (k, rc[k]) for k in rc if k.startswith(_EQUATION_RC) and k != "svg.fonttype")))
+
+
+@functools.lru_cache(maxsize=256)
+def _drawn_equation(math_text: str, settings: str) -> bytes:  # noqa: ARG001 - the key
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.fonttype": "path"}):
+        return _svg(_math(math_text, 9.0), 0.1, 0.1, tight=True)
+
+
 # ------------------------------------------------------------------ PDF
 
 
@@ -295,11 +318,9 @@ def _pdf_figure(pdf, b: Figure):
 def _pdf_equations(pdf, b: Equations):
     import re
 
-    import matplotlib
 
     for number, math_text, what in b.rows:
-        with matplotlib.rc_context({"svg.fonttype": "path"}):
-            svg = _svg(_math(math_text, 9.0), 0.1, 0.1, tight=True)
+        svg = _equation_svg(math_text)
         # at its own size (pt), so that every equation's type is 9 pt
         size = re.search(rb'width="([0-9.]+)pt" height="([0-9.]+)pt"', svg)
         w, h = (float(x) * 25.4 / 72.0 for x in size.groups())
