@@ -135,6 +135,28 @@ class _Groups:
         return f"{Path(where).stem}.{argname}"
 
 
+# -- fixtures shared by test modules (defined here, so that they are made once a run) ------
+
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory):
+    """The template workbooks of tests/test_workbooks.py's cases with the core's expected
+    values: {key: Generated}."""
+    from test_workbooks import _generate
+
+    return _generate(tmp_path_factory.mktemp("workbooks"))
+
+
+@pytest.fixture(scope="session")
+def formulas_values(generated):
+    """The workbooks of test_workbooks.FORMULAS_KEYS computed by the formulas package with
+    the add-in bound (half a minute each for the Reconstruction template): {key: {(sheet,
+    coordinate): value}}. Used by tests/test_workbooks.py and, for the template as shipped,
+    tests/test_workbooks_evidence.py."""
+    from test_workbooks import compute_formulas_values
+
+    return compute_formulas_values(generated)
+
+
 _skipped: list[tuple[str, str]] = []
 
 

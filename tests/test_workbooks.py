@@ -334,9 +334,9 @@ def _generate(directory: Path) -> dict[str, Generated]:
     return out
 
 
-@pytest.fixture(scope="session")
-def generated(tmp_path_factory) -> dict[str, Generated]:
-    return _generate(tmp_path_factory.mktemp("workbooks"))
+# The fixtures ``generated`` (the workbooks of :func:`_generate`) and ``formulas_values`` (those
+# of FORMULAS_KEYS computed by the formulas package, :func:`compute_formulas_values`) are
+# tests/conftest.py's: one instance for this module and tests/test_workbooks_evidence.py.
 
 
 # -- reading cells back ------------------------------------------------------------------
@@ -681,10 +681,9 @@ def _bind_addin():
     return registry, saved
 
 
-@pytest.fixture(scope="session")
-def formulas_values(generated):
-    """Every generated workbook computed by the formulas package with the add-in bound:
-    {key: {(sheet, coordinate): value}}."""
+def compute_formulas_values(generated) -> dict:
+    """The workbooks of FORMULAS_KEYS computed by the formulas package with the add-in
+    bound: {key: {(sheet, coordinate): value}}."""
     import formulas
 
     registry, saved = _bind_addin()

@@ -202,35 +202,19 @@ def _names_outside(wb) -> dict[str, str]:
 
 
 # -- computed ------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def with_addin(books):
-    """The template as shipped, computed by the formulas package with the add-in bound."""
-    import formulas
-
-    registry, saved = tw._bind_addin()
-    try:
-        solution = formulas.ExcelModel().loads(str(books["kmh"])).finish().calculate()
-    finally:
-        tw._restore(registry, saved)
-    prefix = f"'[{books['kmh'].name}]".upper()
-    titles = {t.upper(): t for t in openpyxl.load_workbook(books["kmh"]).sheetnames}
-    values = {}
-    for ref, ranges in solution.items():
-        if not ref.upper().startswith(prefix) or "!" not in ref or not hasattr(ranges, "value"):
-            continue
-        sheet, coord = ref.rsplit("!", 1)
-        sheet = titles.get(sheet[len(prefix):].strip("'"))
-        if sheet:
-            values.update(tw._array_cells(sheet, coord, ranges))
-    return values
+# The template as shipped computed by the formulas package with the add-in bound is
+# tests/test_workbooks.py's "reconstruction-wrap-kmh" (the same case: asserted below), computed
+# once for both modules (tests/conftest.py's formulas_values).
 
 
-def test_the_sheet_computes_the_cores_posterior(books, with_addin):
+def test_the_sheet_computes_the_cores_posterior(generated, formulas_values):
     """With the add-in, the sheet shows pt.reconstruct on the worked case (km/h, Fig 6
     spreads, a_2 ~ N(0.7, 0.05), impact point sd 0.8 m, 20,000 draws, seed 1): the median,
     the 5-95 % range of docs/evidence.md, the ESS, Pareto k, the impact point, no conflict,
     an empty reason."""
-    wb = openpyxl.load_workbook(books["kmh"])
+    assert tw.RECON_CASES["wrap-kmh"] == CASE  # the template as shipped, as books["kmh"]
+    with_addin = formulas_values["reconstruction-wrap-kmh"]
+    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
     got = {k: with_addin[tw._cells_of(wb, f"evidence_{k}")[0]] for k in (
         "speed", "low", "high", "ess", "pareto_k", "offset", "offset_sd", "conflicts",
         "reason")}
