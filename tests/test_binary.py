@@ -4,7 +4,9 @@ report it writes is the source calculator's, byte for byte but for the creation 
 same numpy, scipy and matplotlib are frozen, with matplotlib's own fonts).
 
 Without the binary these tests skip, unless the environment variable CI is set: then the
-binary must exist (scripts/test builds it before pytest).
+binary must exist. scripts/test builds it while the suite runs and names in
+PEDTHROW_BUILD_STATUS the file the build's exit status is written to when it ends: these
+tests wait for it (a failed build fails them).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 import zipfile
 from pathlib import Path
 
@@ -28,8 +31,30 @@ BINARY = ROOT / "dist" / "pedthrow" / "pedthrow"
 __all__ = ["xvfb_display"]  # the fixture, imported for the window test below
 
 
+BUILD_WAIT = 1800  # s: PyInstaller takes one to two minutes, longer on a loaded machine
+
+
+def _wait_for_the_build() -> None:
+    """Where scripts/test builds the binary while the suite runs: wait until the build has
+    ended (its exit status is in the file PEDTHROW_BUILD_STATUS names); fail if it failed."""
+    status = os.environ.get("PEDTHROW_BUILD_STATUS")
+    if not status:
+        return
+    deadline = time.monotonic() + BUILD_WAIT
+    while not os.path.exists(status):
+        if time.monotonic() > deadline:
+            pytest.fail(f"the frozen build did not end within {BUILD_WAIT} s")
+        time.sleep(0.5)
+    with open(status) as f:
+        code = f.read().strip()
+    if code != "0":
+        pytest.fail(f"the frozen build failed (bash build/build.sh: exit {code}); "
+                    "scripts/test prints its output when the suite is done")
+
+
 @pytest.fixture(scope="module")
 def binary() -> Path:
+    _wait_for_the_build()
     if not BINARY.is_file():
         message = f"{BINARY} not built: run `bash build/build.sh`"
         if os.environ.get("CI"):
