@@ -11,11 +11,12 @@ tests wait for it (a failed build fails them).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import re
 import subprocess
-import sys
 import time
 import zipfile
 from pathlib import Path
@@ -177,8 +178,7 @@ def test_binary_writes_the_workbooks(binary, tmp_path):
     assert done.returncode == 0, done.stderr
     files = [Path(name) for name in json.loads(done.stdout)["files"]]
     assert sorted(f.name for f in files) == sorted(TEMPLATES)
-    subprocess.run([sys.executable, "-m", "pedthrow_calc", "workbooks", str(tmp_path / "source")],
-                   check=True, capture_output=True, timeout=120, env=_source_env())
+    assert source("workbooks", str(tmp_path / "source")).returncode == 0
     for frozen in files:  # the source calculator's workbooks, but for their creation time
         assert _workbook_parts(frozen) == _workbook_parts(tmp_path / "source" / frozen.name)
 
@@ -189,16 +189,25 @@ def _workbook_parts(path: Path) -> dict[str, bytes]:
         return {n: z.read(n) for n in z.namelist() if n != "docProps/core.xml"}
 
 
-def _source_env() -> dict:
-    paths = [str(ROOT / part) for part in ("core", "addin", "workbooks", "calculator")]
-    return {**os.environ, "PYTHONPATH": os.pathsep.join([*paths, os.environ.get("PYTHONPATH",
-                                                                                "")])}
+def source(*args) -> subprocess.CompletedProcess:
+    """The source calculator's exit status and output for ``args``: ``pedthrow_calc.cli``
+    run in this process (the code ``python -m pedthrow_calc`` runs, without starting and
+    importing numpy, scipy and matplotlib in another interpreter for each comparison)."""
+    from pedthrow_calc import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = cli.main(list(args))
+        except SystemExit as exit_:  # argparse's own exits (--help)
+            status = exit_.code
+    return subprocess.CompletedProcess(list(args), status, out.getvalue(), err.getvalue())
 
 
 # ------------------------------------------------------------------ every command, frozen
-# Each command of `pedthrow --help`, run frozen and from source with the same arguments:
-# the same exit status and the same output, byte for byte (the same numpy, scipy and
-# matplotlib are frozen). The report, the workbooks and the window have their own tests
+# Each command of `pedthrow --help`, run frozen and from source (in this process: source())
+# with the same arguments: the same exit status and the same output, byte for byte (the
+# same numpy, scipy and matplotlib are frozen). The report, the workbooks and the window have their own tests
 # above (a file written, a display); every other command is here, as text and as JSON.
 COMMAND_CASES = {
     "speed": [["speed", "18.78", "--units", "km/h"], ["speed", "61.6", "--units", "mph",
@@ -278,10 +287,9 @@ def test_binary_command_prints_what_the_source_prints(binary, tmp_path, args):
              "{staged.csv}": str(_staged_tests(tmp_path))}
     args = [files.get(a, a) for a in args]
     frozen = run(binary, *args, timeout=120)
-    source = subprocess.run([sys.executable, "-m", "pedthrow_calc", *args], capture_output=True,
-                            text=True, timeout=120, env=_source_env())
-    assert frozen.returncode == source.returncode == 0, frozen.stderr + source.stderr
-    assert frozen.stdout == source.stdout and frozen.stderr == source.stderr
+    from_source = source(*args)
+    assert frozen.returncode == from_source.returncode == 0, frozen.stderr + from_source.stderr
+    assert frozen.stdout == from_source.stdout and frozen.stderr == from_source.stderr
     assert frozen.stdout.strip()
 
 
@@ -292,22 +300,20 @@ def _without_creation_date(data: bytes) -> bytes:
     return re.sub(rb"/CreationDate \(D:[0-9Z+\-']+\)", b"", data)
 
 
-def test_binary_writes_the_source_report(binary, tmp_path):
-    frozen, source = tmp_path / "frozen.pdf", tmp_path / "source.pdf"
-    env = {**os.environ, "SOURCE_DATE_EPOCH": "1700000000"}
-    done = run(binary, *REPORT_ARGS, "-o", str(frozen), env=env)
+def test_binary_writes_the_source_report(binary, tmp_path, monkeypatch):
+    frozen, from_source = tmp_path / "frozen.pdf", tmp_path / "source.pdf"
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+    done = run(binary, *REPORT_ARGS, "-o", str(frozen), env=dict(os.environ))
     assert done.returncode == 0 and done.stderr == "", done.stderr
     assert "report written to" in done.stdout and "58.4 km/h" in done.stdout
-    subprocess.run([sys.executable, "-m", "pedthrow_calc", *REPORT_ARGS, "-o", str(source)],
-                   check=True, capture_output=True, timeout=120, env=env)
-    assert frozen.read_bytes() == source.read_bytes()
+    assert source(*REPORT_ARGS, "-o", str(from_source)).returncode == 0
+    assert frozen.read_bytes() == from_source.read_bytes()
     # and at the time of the run: the same but for the creation date
-    env.pop("SOURCE_DATE_EPOCH")
-    assert run(binary, *REPORT_ARGS, "-o", str(frozen), env=env).returncode == 0
-    subprocess.run([sys.executable, "-m", "pedthrow_calc", *REPORT_ARGS, "-o", str(source)],
-                   check=True, capture_output=True, timeout=120, env=env)
+    monkeypatch.delenv("SOURCE_DATE_EPOCH")
+    assert run(binary, *REPORT_ARGS, "-o", str(frozen), env=dict(os.environ)).returncode == 0
+    assert source(*REPORT_ARGS, "-o", str(from_source)).returncode == 0
     assert _without_creation_date(frozen.read_bytes()) == \
-        _without_creation_date(source.read_bytes())
+        _without_creation_date(from_source.read_bytes())
     html = tmp_path / "case.html"
     assert run(binary, *REPORT_ARGS, "-o", str(html)).returncode == 0
     assert html.read_text(encoding="utf-8").count('src="data:image/png;base64,') == 4
