@@ -19,6 +19,7 @@ ill-conditioned in any evaluation.
 
 from __future__ import annotations
 
+import functools
 import math
 from fractions import Fraction
 
@@ -145,13 +146,50 @@ def _expect(v, p, x_L):
     return [np.array(col) for col in zip(*rows, strict=True)]
 
 
-def _compare(got_s, got_ds, v, p, x_L, h):
-    s_ref, ds_ref, scale, dscale, branches = _expect(v, p, x_L)
+def _compare(got_s, got_ds, v, h, expected):
+    """The kernel's s_p and ds_p/dv_c0 against the element loop's (``expected``, of
+    :func:`_expect`); returns which branches the elements took, one row a branch."""
+    s_ref, ds_ref, scale, dscale, branches = expected
     assert np.all(np.abs(got_s - s_ref) <= RTOL * scale), np.max(np.abs(got_s - s_ref) / scale)
     has_slope = ~((v == 0) & (np.broadcast_to(h, v.shape) == 0))  # W = 0: see below
     err = np.abs(got_ds - ds_ref)[has_slope]
     assert np.all(err <= RTOL * dscale[has_slope]), np.max(err / dscale[has_slope])
-    return np.array(branches).reshape(4, -1)
+    return np.asarray(branches).reshape(-1, 4).T
+
+
+SAMPLE = max(SIZES)
+"""The calls of every size take the first n elements of one sample of SAMPLE, so that the
+element loop (the slow side) runs over the sample once, not once a size; the block
+boundaries each size crosses are the same."""
+X_LS = (pt.BILINEAR_WRAP, 0.7)
+
+
+@functools.cache
+def _mixed_sample():
+    return mixed(SAMPLE, np.random.default_rng(SAMPLE))
+
+
+@functools.cache
+def _mixed_expected(which: int):
+    """The element loop over the mixed sample with x_L = X_LS[which]."""
+    v, p = _mixed_sample()
+    q = pt.resolve_parameters("wrap", **p, x_L=X_LS[which])
+    return _expect(v, q, X_LS[which])
+
+
+@functools.cache
+def _scalar_sample(case: str):
+    """Speeds from 0 to 60 m/s with low speeds (0 to 2 m/s) every (B - 1) // 7 elements,
+    the parameters of ``case`` and the element loop over them."""
+    kwargs = dict(SCALAR_CASES[case])
+    q = pt.resolve_parameters(kwargs.pop("collision", "wrap"), **kwargs)
+    v = np.random.default_rng(SAMPLE).uniform(0.0, 60.0, SAMPLE)
+    v[:: (B - 1) // 7] = np.linspace(0.0, 2.0, len(v[:: (B - 1) // 7]))  # low speeds
+    return v, q, _expect(v, q, q["x_L"])
+
+
+def _first(n, expected):
+    return [column[:n] for column in expected]
 
 
 @pytest.mark.slow
@@ -161,14 +199,15 @@ def test_blocked_kernel_equals_element_loop_per_element_parameters(n):
     # masses (their trigonometry computed once per block). At v = 0 with h = 0 the kernel's
     # derivative is its limit from the iteration's side, which the solver never needs (a
     # throw at the minimum is v_c0 = 0 outright): excluded from the derivative check.
-    rng = np.random.default_rng(n)
-    v, p = mixed(n, rng)
-    for x_L in (pt.BILINEAR_WRAP, 0.7):
+    sample, sample_p = _mixed_sample()
+    v, p = sample[:n].copy(), {k: x[:n].copy() for k, x in sample_p.items()}
+    for which, x_L in enumerate(X_LS):
         q = pt.resolve_parameters("wrap", **p, x_L=x_L)
         s, ds = _kernel.forward(v, q, v.shape, derivative=True)
-        branches = _compare(s, ds, v, q, x_L, q["h"])
-        if n > 1000:  # every branch taken in this one call
-            assert branches.any(axis=1).all(), branches.any(axis=1)
+        branches = _compare(s, ds, v, q["h"], _first(n, _mixed_expected(which)))
+        if n > 1000:  # every branch taken in this one call (Fig 3's ramp: bilinear x_L only)
+            taken = branches.any(axis=1)
+            assert taken[:3].all() and taken[3] == isinstance(x_L, pt.BilinearXL), taken
         assert np.array_equal(pt.throw_distance(v, **p, x_L=x_L), s)
 
 
@@ -178,12 +217,10 @@ def test_blocked_kernel_equals_element_loop_per_element_parameters(n):
 def test_blocked_kernel_equals_element_loop_scalar_parameters(case, n):
     # Parameters shared by the call (trigonometry once per call, branches fixed for the
     # whole call skipped), speeds from 0 to 60 m/s.
-    kwargs = dict(SCALAR_CASES[case])
-    q = pt.resolve_parameters(kwargs.pop("collision", "wrap"), **kwargs)
-    v = np.random.default_rng(n).uniform(0.0, 60.0, n)
-    v[:: max(n // 7, 1)] = np.linspace(0.0, 2.0, len(v[:: max(n // 7, 1)]))  # low speeds
+    sample, q, expected = _scalar_sample(case)
+    v = sample[:n].copy()
     s, ds = _kernel.forward(v, q, v.shape, derivative=True)
-    _compare(s, ds, v, q, q["x_L"], q["h"])
+    _compare(s, ds, v, q["h"], _first(n, expected))
 
 
 def test_float_path_runs_the_same_equations():
