@@ -94,36 +94,76 @@ def _tracked_text_files() -> list[Path]:
 
 @pytest.fixture(scope="module")
 def workbook_texts(tmp_path_factory) -> list[tuple[str, str]]:
-    """The generated workbooks' texts, read once for the tests of this module (loading the
-    2,000-row Reconstruction template with openpyxl is the slow part)."""
-    return _workbook_texts(tmp_path_factory.mktemp("docs-workbooks"))
-
-
-def _workbook_texts(tmp_path: Path) -> list[tuple[str, str]]:
-    """Every string a generated workbook shows: cell values (formulas included), cell notes,
-    data-validation prompts and errors, headers and footers."""
-    from openpyxl import load_workbook
+    """The generated workbooks' texts, read once for the tests of this module."""
     from pedthrow_workbooks import write_workbooks
 
     texts = []
-    for path in write_workbooks(tmp_path / "workbooks"):
-        book = load_workbook(path)
-        for ws in book.worksheets:
-            where = f"{path.name}!{ws.title}"
-            for row in ws.iter_rows():
-                for cell in row:
-                    if isinstance(cell.value, str):
-                        texts.append((f"{where}!{cell.coordinate}", cell.value))
-                    if cell.comment is not None:
-                        texts.append((f"{where}!{cell.coordinate} (note)", cell.comment.text))
-            for dv in ws.data_validations.dataValidation:
-                for text in (dv.prompt, dv.error, dv.promptTitle, dv.errorTitle):
-                    if text:
-                        texts.append((f"{where} (validation {dv.sqref})", text))
-            for part in (ws.oddHeader, ws.oddFooter):
-                for side in (part.left, part.center, part.right):
-                    if side.text:
-                        texts.append((f"{where} (header/footer)", side.text))
+    for path in write_workbooks(tmp_path_factory.mktemp("docs-workbooks") / "workbooks"):
+        texts += _workbook_texts(path)
+    return texts
+
+
+_MAIN = "{http://schemas.openxmlformats.org/spreadsheetml/2006/main}"
+_REL_ID = "{http://schemas.openxmlformats.org/officeDocument/2006/relationships}id"
+
+
+def _workbook_texts(path: Path) -> list[tuple[str, str]]:
+    """Every string an .xlsx shows: cell values (formulas included), cell notes,
+    data-validation prompts and errors, headers and footers, read from its XML parts. A shared
+    formula (the form a filled-down column is stored in: the Reconstruction template's 2,000
+    rows of draws) is stored once, in its first cell; the cells below show that text with their
+    references moved, which adds no pointer and no path, so the first cell stands for them
+    (openpyxl would spend ten seconds moving the references of 244,000 cells)."""
+    import posixpath
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    def text_of(element) -> str:
+        return "".join(t.text or "" for t in element.iter(f"{_MAIN}t"))
+
+    texts = []
+    with zipfile.ZipFile(path) as book:
+        parts = set(book.namelist())
+
+        def xml(part):
+            return ET.fromstring(book.read(part))
+
+        def targets(part) -> dict[str, str]:
+            folder, name = posixpath.split(part)
+            rels = posixpath.join(folder, "_rels", f"{name}.rels")
+            if rels not in parts:
+                return {}
+            return {r.get("Id"): r.get("Target").lstrip("/") if r.get("Target").startswith("/")
+                    else posixpath.normpath(posixpath.join(folder, r.get("Target")))
+                    for r in xml(rels)}
+
+        shared = ([text_of(si) for si in xml("xl/sharedStrings.xml").iter(f"{_MAIN}si")]
+                  if "xl/sharedStrings.xml" in parts else [])
+        sheets = targets("xl/workbook.xml")
+        for sheet in xml("xl/workbook.xml").iter(f"{_MAIN}sheet"):
+            part = sheets[sheet.get(_REL_ID)]
+            where = f"{path.name}!{sheet.get('name')}"
+            ws = xml(part)
+            for cell in ws.iter(f"{_MAIN}c"):
+                formula, kind = cell.find(f"{_MAIN}f"), cell.get("t")
+                if formula is not None and formula.text:
+                    texts.append((f"{where}!{cell.get('r')}", "=" + formula.text))
+                elif kind == "inlineStr":
+                    texts.append((f"{where}!{cell.get('r')}", text_of(cell)))
+                elif kind == "s":
+                    texts.append((f"{where}!{cell.get('r')}",
+                                  shared[int(cell.find(f"{_MAIN}v").text)]))
+            for dv in ws.iter(f"{_MAIN}dataValidation"):
+                for attribute in ("prompt", "error", "promptTitle", "errorTitle"):
+                    if dv.get(attribute):
+                        texts.append((f"{where} (validation {dv.get('sqref')})",
+                                      dv.get(attribute)))
+            for header in ws.iter(f"{_MAIN}headerFooter"):
+                texts += [(f"{where} (header/footer)", h.text) for h in header if h.text]
+            for target in targets(part).values():
+                if posixpath.basename(target).startswith("comment") and target in parts:
+                    texts += [(f"{where}!{note.get('ref')} (note)", text_of(note))
+                              for note in xml(target).iter(f"{_MAIN}comment")]
     return texts
 
 
