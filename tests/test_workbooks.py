@@ -683,18 +683,37 @@ def _bind_addin():
 
 def compute_formulas_values(generated) -> dict:
     """The workbooks of FORMULAS_KEYS computed by the formulas package with the add-in
-    bound: {key: {(sheet, coordinate): value}}."""
+    bound: {key: {(sheet, coordinate): value}}.
+
+    Compiling a workbook's formulas is nine tenths of the package's time. Two workbooks
+    with the same formulas, defined names and sheets (one template written for two cases:
+    the Reconstruction cases, the throw tables) differ only in constant cells, and a model
+    computes any values of its constant cells: the second is the first's model calculated
+    with the cells where the two differ as inputs. That gave every one of the second's
+    cells exactly as its own compilation did (2,969 and 494 cells, checked when this was
+    written), in a tenth of the time."""
     import formulas
 
     registry, saved = _bind_addin()
     try:
-        out = {}
+        out, models = {}, {}
         for key in FORMULAS_KEYS:
             gen = generated[key]
-            model = formulas.ExcelModel().loads(str(gen.path)).finish()
-            solution = model.calculate()
+            wb = openpyxl.load_workbook(gen.path)
+            signature, constants = _formulas_and_constants(wb)
+            if signature in models:
+                path, model, base = models[signature]
+                changed = {k: constants.get(k) for k in set(base) | set(constants)
+                           if base.get(k) != constants.get(k)}
+                solution = model.calculate(inputs={
+                    f"'[{path.name}]{sheet.upper()}'!{cell}": _formulas_input(value)
+                    for (sheet, cell), value in changed.items()})
+            else:
+                path, model = gen.path, formulas.ExcelModel().loads(str(gen.path)).finish()
+                models[signature] = (path, model, constants)
+                solution = model.calculate()
             values = {}
-            prefix = f"'[{gen.path.name}]".upper()
+            prefix = f"'[{path.name}]".upper()
             for ref, ranges in solution.items():
                 ref_upper = ref.upper()
                 if not ref_upper.startswith(prefix) or "!" not in ref:
@@ -702,12 +721,41 @@ def compute_formulas_values(generated) -> dict:
                 sheet_part, coord = ref.rsplit("!", 1)
                 sheet = sheet_part[len(prefix):].strip("'")
                 values.update(_array_cells(sheet, coord, ranges))
-            wb = openpyxl.load_workbook(gen.path)
             titles = {t.upper(): t for t in wb.sheetnames}
             out[key] = {(titles[s], c): v for (s, c), v in values.items() if s in titles}
         return out
     finally:
         _restore(registry, saved)
+
+
+def _formulas_and_constants(wb):
+    """(what the values of ``wb`` are computed by: its sheets, defined names and formulas,
+    array formulas with their ranges; {(sheet, cell): value} of its other cells)."""
+    from openpyxl.worksheet.formula import ArrayFormula
+
+    formulas_, constants = [], {}
+    for ws in wb.worksheets:
+        for row in ws.iter_rows():
+            for cell in row:
+                value = cell.value
+                if isinstance(value, ArrayFormula):
+                    formulas_.append((ws.title, cell.coordinate, value.text, value.ref))
+                elif isinstance(value, str) and value.startswith("="):
+                    formulas_.append((ws.title, cell.coordinate, value, None))
+                elif value is not None:
+                    constants[(ws.title, cell.coordinate)] = value
+    names = tuple(sorted((n, d.attr_text) for n, d in wb.defined_names.items()))
+    return (tuple(wb.sheetnames), names, tuple(formulas_)), constants
+
+
+def _formulas_input(value):
+    """A constant cell's value as the formulas package reads it from a file (a float to 15
+    decimals), or its empty cell."""
+    import schedula as sh
+
+    if value is None:
+        return sh.EMPTY
+    return round(value, 15) if isinstance(value, float) else value
 
 
 def _array_cells(sheet, coord, ranges):
