@@ -43,6 +43,11 @@ def edge_numbers():
     )
 
 
+EDGE_OR_BLANK = st.one_of(st.none(), edge_numbers())
+"""An argument at or past an edge, or blank: one strategy for every draw (hypothesis
+analyses each new strategy it is given)."""
+
+
 def theta_near_singular(draw):
     """A drag factor and the launch angle at which f_p sin(theta) + cos(theta) = 0 (the
     inverse's start value divides by its square), give or take a few ulps."""
@@ -85,7 +90,7 @@ def test_edge_numbers_never_raise_and_give_numbers_or_reasons(name, data):
         elif p.name == "samples":
             args.append(1000.0)
         else:
-            args.append(data.draw(st.one_of(st.none(), edge_numbers())))
+            args.append(data.draw(EDGE_OR_BLANK))
     for cell in cells_of(EXCEL_FUNCTIONS[name](*args)):
         check_cell(cell)
 
