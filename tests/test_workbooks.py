@@ -16,6 +16,7 @@ mu != f_p and sticking in mph, and the other templates), LibreOffice all of them
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
@@ -340,6 +341,13 @@ def _generate(directory: Path) -> dict[str, Generated]:
 
 
 # -- reading cells back ------------------------------------------------------------------
+@functools.cache
+def _workbook(path: Path):
+    """The generated workbook at ``path`` as openpyxl reads it, loaded once for the tests
+    that read it (none changes it)."""
+    return openpyxl.load_workbook(path)
+
+
 def _cells_of(wb, name):
     """[(sheet title, 'B7'), ...] of a defined name."""
     cells = []
@@ -437,7 +445,7 @@ def test_generated_formulas_have_no_cached_values(generated):
     # What an engine reads back from these cells must have been computed by that engine.
     for gen in generated.values():
         wb = openpyxl.load_workbook(gen.path, data_only=True)
-        formulas = _formula_cells(openpyxl.load_workbook(gen.path))
+        formulas = _formula_cells(_workbook(gen.path))
         assert formulas
         assert all(wb[s][c].value is None for s, c in formulas)
 
@@ -446,7 +454,7 @@ def test_formulas_within_excel_limits(generated):
     # Excel refuses a formula over 8192 characters or with a text literal over 255, and reads
     # -x^2 as (-x)^2: the generator writes no unary minus at all.
     for gen in generated.values():
-        for cell, text in _formula_cells(openpyxl.load_workbook(gen.path)).items():
+        for cell, text in _formula_cells(_workbook(gen.path)).items():
             assert len(text) <= 8192, cell
             assert all(len(literal) <= 255 for literal in re.findall(r'"([^"]*)"', text)), cell
             code = re.sub(r'"(?:[^"]|"")*"', '""', text)  # outside text literals
@@ -456,7 +464,7 @@ def test_formulas_within_excel_limits(generated):
 @pytest.mark.parametrize("key", ["reconstruction-wrap-kmh", "throw-table-kmh", "paper-tables",
                                  "friction-ms"])
 def test_every_udf_cell_has_a_named_native_twin(generated, key):
-    wb = openpyxl.load_workbook(generated[key].path)
+    wb = _workbook(generated[key].path)
     formulas = _formula_cells(wb)
     named = {cell: name for name in wb.defined_names for cell in _cells_of(wb, name)}
     udf_cells = {cell for cell, text in formulas.items() if UDF_CALL.search(text)
@@ -478,12 +486,12 @@ def test_no_defined_name_is_also_a_function_name(generated):
     # vehicle_speed, for the speed cell.
     functions = {n.upper() for n in UDF_NAMES} | {n.upper() for n in EXCEL_FUNCTIONS}
     for gen in generated.values():
-        names = {n.upper() for n in openpyxl.load_workbook(gen.path).defined_names}
+        names = {n.upper() for n in _workbook(gen.path).defined_names}
         assert not names & functions
 
 
 def test_reconstruction_names_inputs_validations_notes(generated):
-    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    wb = _workbook(generated["reconstruction-wrap-kmh"].path)
     ws = wb["Reconstruction"]
     for name in ("impact_speed", "impact_speed_native", "coeff_A", "coeff_A_native",
                  "coeff_B", "coeff_B_native", "drag_index", "drag_index_native",
@@ -546,7 +554,7 @@ def test_reconstruction_validations_enforce_the_domain(generated):
     import formulas
 
     _register_cell_function()
-    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    wb = _workbook(generated["reconstruction-wrap-kmh"].path)
     ws = wb["Reconstruction"]
     rules = {rng.coord: dv for dv in ws.data_validations.dataValidation
              for rng in dv.sqref.ranges}
@@ -570,7 +578,7 @@ def test_reconstruction_validations_enforce_the_domain(generated):
 
 def test_every_sheet_is_protected_and_printable(generated):
     for gen in generated.values():
-        wb = openpyxl.load_workbook(gen.path)
+        wb = _workbook(gen.path)
         for ws in wb.worksheets:
             assert ws.protection.sheet is True and not ws.protection.password, ws.title
             assert ws.print_area, ws.title
@@ -583,7 +591,7 @@ def test_every_sheet_is_protected_and_printable(generated):
 
 
 def test_charts(generated):
-    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    wb = _workbook(generated["reconstruction-wrap-kmh"].path)
     charts = wb["Reconstruction"]._charts
     assert [c.tagname for c in charts] == ["scatterChart", "barChart"]
     curve, case = charts[0].series
@@ -595,13 +603,13 @@ def test_charts(generated):
     (bars,) = charts[1].series
     assert bars.val.numRef.f == wb.defined_names["histogram_counts"].attr_text
     assert bars.cat.numRef.f == wb.defined_names["histogram_centres"].attr_text
-    wb = openpyxl.load_workbook(generated["throw-table-kmh"].path)
+    wb = _workbook(generated["throw-table-kmh"].path)
     (chart,) = wb["Throw table"]._charts
     assert len(chart.series) == 4
 
 
 def test_about_sheet_cites_the_paper_and_the_equations(generated):
-    wb = openpyxl.load_workbook(generated["reconstruction-wrap-kmh"].path)
+    wb = _workbook(generated["reconstruction-wrap-kmh"].path)
     text = " ".join(str(c.value) for row in wb["About"].iter_rows() for c in row if c.value)
     assert "SAE Technical Paper 2001-01-0898" in text
     for eq in ("Eq 17", "Eq 13", "Eq 12", "Eqs 15, 18", "Eq 16", "Searle"):
@@ -610,7 +618,7 @@ def test_about_sheet_cites_the_paper_and_the_equations(generated):
 
 
 def test_headers_carry_units(generated):
-    wb = openpyxl.load_workbook(generated["throw-table-kmh"].path)
+    wb = _workbook(generated["throw-table-kmh"].path)
     ws = wb["Throw table"]
     (_, first), = _cells_of(wb, "table_speed")[:1]
     header_row = ws[first].row - 1
@@ -699,7 +707,7 @@ def compute_formulas_values(generated) -> dict:
         out, models = {}, {}
         for key in FORMULAS_KEYS:
             gen = generated[key]
-            wb = openpyxl.load_workbook(gen.path)
+            wb = _workbook(gen.path)
             signature, constants = _formulas_and_constants(wb)
             if signature in models:
                 path, model, base = models[signature]
@@ -801,7 +809,7 @@ def _plain(v):
 def test_formulas_udf_equals_native_twin_and_core(generated, formulas_values, key):
     gen = generated[key]
     values = formulas_values[key]
-    wb = openpyxl.load_workbook(gen.path)
+    wb = _workbook(gen.path)
     twins = _twins(wb)
     assert twins
     natives = sorted({n[: -len("_native")] for n in wb.defined_names if n.endswith("_native")})
@@ -824,7 +832,7 @@ def test_formulas_udf_equals_native_twin_and_core(generated, formulas_values, ke
 def test_formulas_no_unintended_errors(generated, formulas_values, key):
     gen = generated[key]
     values = formulas_values[key]
-    wb = openpyxl.load_workbook(gen.path)
+    wb = _workbook(gen.path)
     allowed = _allowed_errors(wb, gen)
     errors = {cell: values.get(cell) for cell in _formula_cells(wb)
               if _is_error(values.get(cell)) and cell not in allowed}
@@ -847,7 +855,7 @@ def test_text_inputs_read_like_the_addin(generated, libreoffice_values):
     # must read " KM/H " and "Wrap " the same way, or the two columns would part (the
     # workbook "reconstruction-mixed-case": wrap-kmh with those two cells edited).
     gen = generated["reconstruction-wrap-kmh"]
-    wb = openpyxl.load_workbook(generated["reconstruction-mixed-case"].path)
+    wb = _workbook(generated["reconstruction-mixed-case"].path)
     values = _lo_values(libreoffice_values["reconstruction-mixed-case"])
     for name in ("impact_speed_native", "coeff_A_native", "searle_max_speed_native"):
         (cell,) = _cells_of(wb, name)
@@ -891,6 +899,7 @@ def libreoffice_values(generated, tmp_path_factory):
                                                                        strict=True)}
 
 
+@functools.cache  # each workbook's values read once for the tests that compare them
 def _lo_values(wb_values):
     return {(ws.title, c.coordinate): c.value for ws in wb_values.worksheets
             for row in ws.iter_rows() for c in row}
@@ -899,7 +908,7 @@ def _lo_values(wb_values):
 @pytest.mark.parametrize("key", ALL_KEYS)
 def test_libreoffice_native_cells_equal_the_core(generated, libreoffice_values, key):
     gen = generated[key]
-    wb = openpyxl.load_workbook(gen.path)
+    wb = _workbook(gen.path)
     values = _lo_values(libreoffice_values[key])
     natives = sorted({n[: -len("_native")] for n in wb.defined_names if n.endswith("_native")})
     failures = _check_values(values, wb, gen, natives, REL_LIBREOFFICE, native=True)
@@ -911,7 +920,7 @@ def test_libreoffice_native_cells_equal_the_core(generated, libreoffice_values, 
 @pytest.mark.parametrize("key", ALL_KEYS)
 def test_libreoffice_no_native_cell_is_an_error(generated, libreoffice_values, key):
     gen = generated[key]
-    wb = openpyxl.load_workbook(gen.path)
+    wb = _workbook(gen.path)
     values = _lo_values(libreoffice_values[key])
     formulas = _formula_cells(wb)
     # The add-in's cells: those that call a UDF, and those named as a UDF result (the mean
@@ -956,7 +965,7 @@ def test_libreoffice_status_line_says_how_the_builtin_column_solved(generated,
                                                                     libreoffice_values):
     status = {}
     for key in RECON_CASES:
-        wb = openpyxl.load_workbook(generated[f"reconstruction-{key}"].path)
+        wb = _workbook(generated[f"reconstruction-{key}"].path)
         (cell,) = _cells_of(wb, "native_status")
         status[key] = _lo_values(libreoffice_values[f"reconstruction-{key}"])[cell]
     assert all(s.startswith("Built-in: exact inverse of Eqs 1-10") for s in status.values())
@@ -974,7 +983,7 @@ def test_formulas_package_agrees_with_libreoffice(generated, formulas_values,
     # the solver's settled iterates, which may differ by the 1e-14 at which it stops), the
     # same text, the same truth value; an error in one is an error in the other.
     gen = generated[key]
-    wb = openpyxl.load_workbook(gen.path)
+    wb = _workbook(gen.path)
     formulas = _formula_cells(wb)
     udf = {c for c, t in formulas.items() if UDF_CALL.search(t)}
     udf |= {c for name in _twins(wb) for c in _cells_of(wb, name)}
