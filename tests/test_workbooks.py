@@ -426,6 +426,14 @@ def test_write_workbooks_writes_every_template(tmp_path):
             names = archive.namelist()
             assert not any("vbaProject" in n for n in names)
             assert "macroEnabled" not in archive.read("[Content_Types].xml").decode()
+            # each sheet's stated extent reaches its last row: a reader that trusts it
+            # (openpyxl's read-only mode, and pandas through it) reads every row
+            for name in names:
+                if name.startswith("xl/worksheets/sheet"):
+                    xml = archive.read(name).decode("utf-8")
+                    last = re.findall(r'<row r="(\d+)"', xml)[-1]
+                    extent = re.search(r'<dimension ref="[A-Z]+\d+:[A-Z]+(\d+)"', xml)
+                    assert extent and extent.group(1) == last, (path.name, name)
 
 
 def test_command_line_writes_into_the_named_folder(tmp_path):

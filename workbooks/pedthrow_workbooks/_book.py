@@ -160,7 +160,7 @@ def _with_bulk_rows(package: io.BytesIO, wb: Workbook, bulk: dict[str, BulkColum
                 if "</sheetData>" not in text:
                     raise ValueError(f"no sheetData in {item.filename}")
                 text = text.replace("</sheetData>", columns.rows_xml() + "</sheetData>", 1)
-                text = re.sub(r'<dimension ref="([A-Z]+\d+):[A-Z]+\d+"/>',
+                text = re.sub(r'<dimension ref="([A-Z]+\d+):[A-Z]+\d+"\s*/>',
                               rf'<dimension ref="\1:{columns.last_column}{columns.last}"/>',
                               text, count=1)
                 data = text.encode("utf-8")
