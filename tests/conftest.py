@@ -1,5 +1,5 @@
-"""Test-wide settings: hypothesis's profile, the quick loop, parallel runs, and no skips on
-the project's own set-up.
+"""Test-wide settings: hypothesis's profile, the quick loop, parallel runs, no skips on the
+project's own set-up, and the fixtures that test modules share (made once a run).
 
 Hypothesis: in CI (env CI set) it runs derandomized: the same examples on every run, so a
 submission's CI result is reproducible and a failure can be replayed locally with

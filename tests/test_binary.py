@@ -207,8 +207,9 @@ def source(*args) -> subprocess.CompletedProcess:
 # ------------------------------------------------------------------ every command, frozen
 # Each command of `pedthrow --help`, run frozen and from source (in this process: source())
 # with the same arguments: the same exit status and the same output, byte for byte (the
-# same numpy, scipy and matplotlib are frozen). The report, the workbooks and the window have their own tests
-# above (a file written, a display); every other command is here, as text and as JSON.
+# same numpy, scipy and matplotlib are frozen). The report, the workbooks and the window
+# have their own tests above (a file written, a display); every other command is here, as
+# text and as JSON.
 COMMAND_CASES = {
     "speed": [["speed", "18.78", "--units", "km/h"], ["speed", "61.6", "--units", "mph",
                                                         "--phi", "-2", "--json"]],
