@@ -31,11 +31,11 @@ import subprocess
 import numpy as np
 import pedthrow as pt
 import pytest
+from calculator_run import run
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pedthrow.domain import CONDITIONING_RULE
 from pedthrow.units import from_si, to_si
-from pedthrow_calc import cli
 
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
@@ -52,15 +52,6 @@ OPTIONS = {"s_p": "THROW", "theta": "--theta", "phi": "--phi", "h": "--h", "f_p"
            "mu": "--mu", "alpha": "--alpha", "m_c": "--m-c", "m_p": "--m-p", "x_L": "--x-L",
            "g": "--g", "throw_uncertainty": "--throw-uncertainty"}
 LENGTHS = ("h", "x_L")
-
-
-def run(args, capsys):
-    try:
-        status = cli.main(list(args))
-    except SystemExit as exit_:  # what argparse itself refuses
-        status = exit_.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 def blamed(err: str) -> set[str]:

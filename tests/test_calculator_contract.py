@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import pedthrow as pt
 import pytest
+from calculator_run import run
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow.units import to_si
@@ -40,15 +41,6 @@ def _env() -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(paths + [env.get("PYTHONPATH", "")])
     return env
-
-
-def run(args, capsys):
-    try:
-        status = cli.main(list(args))
-    except SystemExit as exit_:
-        status = exit_.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 @functools.cache

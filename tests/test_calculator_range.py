@@ -18,6 +18,7 @@ import math
 import numpy as np
 import pedthrow as pt
 import pytest
+from calculator_run import run
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow.units import from_si, to_si
@@ -25,15 +26,6 @@ from pedthrow_calc import cli
 from pedthrow_calc.case import DEFAULT_SAMPLES, DEFAULT_SEED
 
 FIG6 = dict(pt.FIG6_SPREADS)
-
-
-def run(args, capsys):
-    try:
-        status = cli.main(list(args))
-    except SystemExit as exit_:  # what argparse itself finds
-        status = exit_.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 def run_json(args, capsys):

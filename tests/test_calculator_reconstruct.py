@@ -27,18 +27,17 @@ from __future__ import annotations
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pedthrow as pt
 import pytest
+from calculator_run import require_tool, run
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow.evidence import ESS_MIN
 from pedthrow.units import from_si, to_si
-from pedthrow_calc import cli
 from pedthrow_calc.casefile import (
     EXAMPLE,
     QUANTITIES,
@@ -59,27 +58,8 @@ SLOW = settings(max_examples=25, deadline=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
-def run(args, capsys):
-    try:
-        status = cli.main(list(args))
-    except SystemExit as exit_:  # what argparse itself refuses
-        status = exit_.code
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
-def _require(tool: str) -> str:
-    path = shutil.which(tool)
-    if path is None:
-        message = f"{tool} (poppler-utils) is not installed: scripts/setup installs it"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    return path
-
-
 def pdf_text(path) -> str:
-    done = subprocess.run([_require("pdftotext"), str(path), "-"], capture_output=True,
+    done = subprocess.run([require_tool("pdftotext"), str(path), "-"], capture_output=True,
                           text=True, check=True, timeout=60)
     return " ".join(done.stdout.split())
 

@@ -17,13 +17,13 @@ import base64
 import json
 import os
 import re
-import shutil
 import stat
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from calculator_run import require_tool, run
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow_calc import cli, report
@@ -34,25 +34,6 @@ EPOCH = "1700000000"  # 2023-11-14 22:13:20 UTC: SOURCE_DATE_EPOCH for byte-iden
 OPTION = {p.name: p.option for p in MODEL_PARAMETERS}
 
 
-def _require(tool: str) -> str:
-    path = shutil.which(tool)
-    if path is None:
-        message = f"{tool} (poppler-utils) is not installed: scripts/setup installs it"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    return path
-
-
-def run(args, capsys):
-    try:
-        status = cli.main(list(args))
-    except SystemExit as exit_:  # what argparse itself refuses
-        status = exit_.code
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
 def run_json(args, capsys):
     status, out, err = run([*args, "--json"], capsys)
     assert status == 0, err
@@ -60,13 +41,13 @@ def run_json(args, capsys):
 
 
 def pdf_text(path) -> str:
-    done = subprocess.run([_require("pdftotext"), "-layout", str(path), "-"],
+    done = subprocess.run([require_tool("pdftotext"), "-layout", str(path), "-"],
                           capture_output=True, text=True, check=True, timeout=60)
     return done.stdout
 
 
 def pdf_info(path) -> dict:
-    done = subprocess.run([_require("pdfinfo"), str(path)], capture_output=True, text=True,
+    done = subprocess.run([require_tool("pdfinfo"), str(path)], capture_output=True, text=True,
                           check=True, timeout=60)
     return dict(line.split(":", 1) for line in done.stdout.splitlines() if ":" in line)
 
@@ -267,7 +248,7 @@ def _colored_pixels(pdf, page: int, tmp_path) -> int:
     from PIL import Image
 
     prefix = tmp_path / f"page{page}"
-    subprocess.run([_require("pdftoppm"), "-r", "40", "-png", "-f", str(page), "-l", str(page),
+    subprocess.run([require_tool("pdftoppm"), "-r", "40", "-png", "-f", str(page), "-l", str(page),
                     str(pdf), str(prefix)], check=True, timeout=60)
     (png,) = tmp_path.glob(f"page{page}*.png")
     pixels = np.asarray(Image.open(png).convert("RGB"), dtype=int)
@@ -279,7 +260,7 @@ def test_report_figures_are_drawn(reports, tmp_path):
     pages = int(pdf_info(pdf)["Pages"])
     found = {}
     for page in range(1, pages + 1):
-        done = subprocess.run([_require("pdftotext"), "-f", str(page), "-l", str(page),
+        done = subprocess.run([require_tool("pdftotext"), "-f", str(page), "-l", str(page),
                                "-layout", str(pdf), "-"], capture_output=True, text=True,
                               check=True)
         for figure, words in (("throw-speed", "Throw distance and impact speed"),
