@@ -1,6 +1,8 @@
 """Helpers of the calculator's tests: a command run in-process, and a tool of the set-up.
 Not a test module."""
 
+import argparse
+import functools
 import shutil
 
 import pytest
@@ -29,3 +31,17 @@ def require_tool(tool: str) -> str:
             pytest.fail(message)
         pytest.skip(message)
     return path
+
+
+@functools.cache
+def arguments_of(command: str) -> frozenset[str]:
+    """The options and positionals of ``command``: the names a one-line error of it may
+    blame (read once a command from a parser of its own)."""
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    names = set()
+    for action in sub.choices[command]._actions:
+        names.update(action.option_strings)
+        if not action.option_strings:
+            names.add(action.metavar or action.dest)
+    return frozenset(names)

@@ -11,8 +11,6 @@ parameter; fits of tiny throws; the sensitivity at the minimum throw.
 
 from __future__ import annotations
 
-import argparse
-import functools
 import json
 import math
 import os
@@ -24,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pedthrow as pt
 import pytest
-from calculator_run import run
+from calculator_run import arguments_of, run
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow.units import to_si
@@ -43,20 +41,6 @@ def _env() -> dict:
     return env
 
 
-@functools.cache
-def _arguments_of(command: str) -> frozenset[str]:
-    """The names a one-line error of ``command`` may blame: its options and positionals
-    (read once a command from a parser of its own)."""
-    parser = cli.build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    names = set()
-    for action in sub.choices[command]._actions:
-        names.update(action.option_strings)
-        if not action.option_strings:
-            names.add(action.metavar or action.dest)
-    return frozenset(names)
-
-
 def blamed(err: str) -> str:
     return err.split(": error: ", 1)[1].split(": ", 1)[0]
 
@@ -67,7 +51,7 @@ def assert_refused_naming(status, out, err, command, *, files=()):
     assert status == 2 and out == "", (status, out, err)
     assert err.count("\n") == 1 and err.startswith(f"pedthrow {command}: error: "), err
     assert "Traceback" not in err
-    known = _arguments_of(command)
+    known = arguments_of(command)
     who = blamed(err)
     for part in re.split(r"/(?=-|[A-Z])| and ", who):
         part = re.sub(r" line \d+(: \w+)?$", "", part)

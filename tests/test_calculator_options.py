@@ -11,14 +11,13 @@ any number it formats itself has at most 19 digits (2^63 - 1, the largest seed, 
 
 from __future__ import annotations
 
-import argparse
 import contextlib
-import functools
 import io
 import re
 
 import pedthrow as pt
 import pytest
+from calculator_run import arguments_of
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pedthrow_calc import cli, report
@@ -98,20 +97,6 @@ def _unbounded(message: str, args) -> list[str]:
     return [n for n in numbers if len(n.replace(",", "").replace(".", "").lstrip("0")) > 19]
 
 
-@functools.cache
-def _arguments_of(command: str) -> frozenset[str]:
-    """The options and positionals of ``command``: what a refusal may name (read once a
-    command from a parser of its own)."""
-    parser = cli.build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    names = set()
-    for action in sub.choices[command]._actions:
-        names.update(action.option_strings)
-        if not action.option_strings:
-            names.add(action.metavar or action.dest)
-    return frozenset(names)
-
-
 def check(args, option: str, expected: str):
     status, error = blamed(args)
     if error is None:
@@ -119,7 +104,7 @@ def check(args, option: str, expected: str):
         return
     parts = re.split(r"/(?=-|[A-Z])", error.parameter)
     assert expected in parts, (args, error.parameter, error.message)
-    known = _arguments_of(args[0])
+    known = arguments_of(args[0])
     strange = [p for p in parts if p not in known and p.split(" ")[0] not in known]
     assert not strange, (args, error.parameter)  # names only what the command has
     assert not _unbounded(error.message, args), (args, error.message)
